@@ -1,0 +1,1 @@
+//! Pack analysis: porosity, profiles, contacts, voxel images, permeability.

@@ -1,0 +1,103 @@
+//! The one error type of the core crate.
+
+use crate::math::Real;
+
+/// Everything that can go wrong when building or reading a packing.
+///
+/// Messages are lowercase and name the offending value and the limit, so they
+/// can be shown to a user as they are.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A numeric parameter is NaN, infinite, zero, negative, subnormal or
+    /// otherwise outside the range its rule allows.
+    #[error("{name} {value:e} is invalid: {rule}")]
+    InvalidParameter {
+        /// The parameter's name, as the user spells it (`width`, `diameter`, ...).
+        name: &'static str,
+        /// The value that was given.
+        value: Real,
+        /// The rule it breaks, in words.
+        rule: &'static str,
+    },
+    /// The box is narrower than one particle along one of its axes.
+    #[error("{name} {value} is smaller than the particle diameter {diameter}")]
+    BoxTooSmall {
+        /// `width`, `height` or `length`.
+        name: &'static str,
+        /// The box size along that axis.
+        value: Real,
+        /// The (largest) particle diameter.
+        diameter: Real,
+    },
+    /// The scene would hold more spheres than the configured limit.
+    #[error(
+        "the scene would hold about {estimate:.3e} spheres (about {bytes_estimate:.3e} bytes), \
+         more than the limit of {limit} spheres; set `max_particles` or raise `particle_limit`"
+    )]
+    TooManyParticles {
+        /// Estimated number of spheres.
+        estimate: Real,
+        /// Estimated peak memory in bytes.
+        bytes_estimate: Real,
+        /// The limit (`Options::particle_limit`).
+        limit: usize,
+    },
+    /// A sphere of a user-supplied bottom layer or of an imported pack is not usable.
+    #[error("sphere {index}: {reason}")]
+    InvalidSphere {
+        /// Index of the sphere in the input.
+        index: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A file could not be opened, read or written.
+    #[error("{path}: {message}")]
+    File {
+        /// The file.
+        path: String,
+        /// What the operating system or the format said.
+        message: String,
+    },
+    /// A pack file is malformed.
+    #[error("{path}:{line}: {message}")]
+    Parse {
+        /// The file (or `<input>` for in-memory data).
+        path: String,
+        /// 1-based line number where the problem was found.
+        line: usize,
+        /// What is wrong, naming the field and the value.
+        message: String,
+    },
+    /// Arrays given together have different lengths.
+    #[error("{name} has {found} entries, expected {expected}")]
+    LengthMismatch {
+        /// Name of the array.
+        name: &'static str,
+        /// Its length.
+        found: usize,
+        /// The length it should have.
+        expected: usize,
+    },
+}
+
+/// Checks that `value` is a finite, normal, strictly positive number.
+pub(crate) fn positive(name: &'static str, value: Real) -> Result<Real, Error> {
+    if value.is_nan() {
+        return Err(Error::InvalidParameter { name, value, rule: "must be a number, not NaN" });
+    }
+    if value.is_infinite() {
+        return Err(Error::InvalidParameter { name, value, rule: "must be finite" });
+    }
+    if value <= 0.0 {
+        return Err(Error::InvalidParameter { name, value, rule: "must be greater than 0" });
+    }
+    if !value.is_normal() {
+        return Err(Error::InvalidParameter {
+            name,
+            value,
+            rule: "must be a normal floating-point number (it is subnormal)",
+        });
+    }
+    Ok(value)
+}

@@ -1,0 +1,1 @@
+//! File formats: CSV, VTK PolyData, LAMMPS data, extended XYZ.

@@ -1,0 +1,373 @@
+//! The result of a simulation (or an imported pack): spheres, how each was
+//! placed, what holds it, and a summary.
+
+use crate::error::Error;
+use crate::math::{Point, Real};
+use crate::scene::{Fracture, TopRule};
+
+/// The rule that placed a sphere.
+///
+/// The integer codes (`rule as u8`) are stable: they are written to files and
+/// handed to Python.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[repr(u8)]
+pub enum Rule {
+    /// One of the four corner spheres of the bottom layer.
+    Corner = 0,
+    /// A bottom-layer sphere along one of the four edges (random slack).
+    Edge = 1,
+    /// A bottom-layer sphere of the inward filling, nearest to a side wall.
+    FloorFill = 2,
+    /// A sphere of a regular or user-supplied seed layer.
+    SeedLayer = 3,
+    /// Resting on three spheres.
+    ThreeSpheres = 4,
+    /// Resting on two spheres and leaning on one side wall.
+    TwoSpheresWall = 5,
+    /// Resting on one sphere in a vertical edge of the box (two side walls).
+    SphereTwoWalls = 6,
+    /// Resting on one sphere and leaning on one side wall, directly above the
+    /// sphere across that wall (the paper's eq. 16).
+    SphereWall = 7,
+    /// Read from a file or built from arrays: not placed by proppack.
+    Imported = 8,
+}
+
+impl Rule {
+    /// Every rule, in code order.
+    pub const ALL: [Rule; 9] = [
+        Rule::Corner,
+        Rule::Edge,
+        Rule::FloorFill,
+        Rule::SeedLayer,
+        Rule::ThreeSpheres,
+        Rule::TwoSpheresWall,
+        Rule::SphereTwoWalls,
+        Rule::SphereWall,
+        Rule::Imported,
+    ];
+
+    /// A short snake_case name (`"three_spheres"`), used in files and Python.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Rule::Corner => "corner",
+            Rule::Edge => "edge",
+            Rule::FloorFill => "floor_fill",
+            Rule::SeedLayer => "seed_layer",
+            Rule::ThreeSpheres => "three_spheres",
+            Rule::TwoSpheresWall => "two_spheres_wall",
+            Rule::SphereTwoWalls => "sphere_two_walls",
+            Rule::SphereWall => "sphere_wall",
+            Rule::Imported => "imported",
+        }
+    }
+
+    /// The rule with the given integer code.
+    pub fn from_code(code: u8) -> Option<Rule> {
+        Rule::ALL.get(usize::from(code)).copied()
+    }
+
+    /// The rule with the given name.
+    pub fn from_name(name: &str) -> Option<Rule> {
+        Rule::ALL.into_iter().find(|rule| rule.name() == name)
+    }
+}
+
+/// A face of the box that can hold a sphere.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[repr(u8)]
+pub enum Wall {
+    /// The floor z = 0.
+    Floor = 0,
+    /// The side wall x = 0.
+    XMin = 1,
+    /// The side wall x = width.
+    XMax = 2,
+    /// The side wall y = 0.
+    YMin = 3,
+    /// The side wall y = height.
+    YMax = 4,
+}
+
+impl Wall {
+    /// The four side walls.
+    pub const SIDES: [Wall; 4] = [Wall::XMin, Wall::XMax, Wall::YMin, Wall::YMax];
+
+    /// A short name (`"x_min"`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Wall::Floor => "floor",
+            Wall::XMin => "x_min",
+            Wall::XMax => "x_max",
+            Wall::YMin => "y_min",
+            Wall::YMax => "y_max",
+        }
+    }
+
+    /// The axis the wall is normal to (0 = x, 1 = y, 2 = z).
+    pub const fn axis(self) -> usize {
+        match self {
+            Wall::Floor => 2,
+            Wall::XMin | Wall::XMax => 0,
+            Wall::YMin | Wall::YMax => 1,
+        }
+    }
+
+    /// Whether the wall is at the upper end of its axis (x = width, y = height).
+    pub const fn is_max(self) -> bool {
+        matches!(self, Wall::XMax | Wall::YMax)
+    }
+
+    /// The unit normal pointing into the box.
+    pub fn inward_normal(self) -> Point {
+        let mut n = Point::ZERO;
+        n[self.axis()] = if self.is_max() { -1.0 } else { 1.0 };
+        n
+    }
+
+    /// The coordinate, along [`Wall::axis`], of the centre of a sphere of
+    /// radius `r` touching this wall.
+    pub fn center_coordinate(self, fracture: &Fracture, r: Real) -> Real {
+        if self.is_max() { fracture.size()[self.axis()] - r } else { r }
+    }
+}
+
+/// One thing a sphere rests on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum Support {
+    /// Another sphere, by index.
+    Sphere(usize),
+    /// A face of the box.
+    Wall(Wall),
+}
+
+/// Up to three supports of a sphere, stored in 12 bytes.
+///
+/// Three are always enough: a weight balanced by any number of contact forces
+/// is balanced by at most three of them (Caratheodory).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Supports([u32; 3]);
+
+const NO_SUPPORT: u32 = u32::MAX;
+/// Walls are coded downwards from `u32::MAX - 1`; sphere indices stay below.
+const FIRST_WALL_CODE: u32 = u32::MAX - 1 - 4;
+
+impl Supports {
+    /// No supports (an imported sphere).
+    pub const NONE: Supports = Supports([NO_SUPPORT; 3]);
+
+    /// Supports from a list of at most three items.
+    ///
+    /// # Panics
+    /// If more than three supports are given or a sphere index does not fit
+    /// the compact encoding (packs are capped far below 4e9 spheres).
+    pub fn new(items: &[Support]) -> Supports {
+        assert!(items.len() <= 3, "a sphere has at most three supports");
+        let mut codes = [NO_SUPPORT; 3];
+        for (code, item) in codes.iter_mut().zip(items) {
+            *code = match *item {
+                Support::Sphere(i) => {
+                    let i = u32::try_from(i).expect("sphere index fits u32");
+                    assert!(i < FIRST_WALL_CODE, "sphere index {i} too large");
+                    i
+                }
+                Support::Wall(wall) => u32::MAX - 1 - wall as u32,
+            };
+        }
+        Supports(codes)
+    }
+
+    /// The supports, in the order they were given.
+    pub fn iter(&self) -> impl Iterator<Item = Support> + '_ {
+        self.0.iter().filter(|&&c| c != NO_SUPPORT).map(|&c| {
+            if c >= FIRST_WALL_CODE {
+                let wall = match u32::MAX - 1 - c {
+                    0 => Wall::Floor,
+                    1 => Wall::XMin,
+                    2 => Wall::XMax,
+                    3 => Wall::YMin,
+                    _ => Wall::YMax,
+                };
+                Support::Wall(wall)
+            } else {
+                Support::Sphere(c as usize)
+            }
+        })
+    }
+
+    /// How many supports are recorded.
+    pub fn len(&self) -> usize {
+        self.0.iter().filter(|&&c| c != NO_SUPPORT).count()
+    }
+
+    /// Whether no support is recorded.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The sphere supports as `i64`, `-1` for none, `-2 - wall` for walls (for
+    /// flat arrays in Python and files).
+    pub fn to_codes(&self) -> [i64; 3] {
+        let mut out = [-1; 3];
+        for (o, s) in out.iter_mut().zip(self.iter()) {
+            *o = match s {
+                Support::Sphere(i) => i as i64,
+                Support::Wall(w) => -2 - i64::from(w as u8),
+            };
+        }
+        out
+    }
+}
+
+/// Why a simulation stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// No further sphere fits below the top of the box.
+    Full,
+    /// `max_particles` spheres were placed.
+    MaxParticles,
+    /// The progress observer asked to stop (Ctrl-C).
+    Interrupted,
+    /// Not simulated: imported from arrays or a file.
+    Imported,
+}
+
+/// Summary numbers of a pack.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Summary {
+    /// Number of spheres.
+    pub count: usize,
+    /// Number of spheres in the bottom layer.
+    pub bottom_count: usize,
+    /// Total sphere volume divided by the box volume (exact for contained spheres).
+    pub solid_fraction: Real,
+    /// Wall-clock time of the simulation in seconds (0 for imported packs).
+    pub elapsed_seconds: Real,
+    /// The seed used.
+    pub seed: u64,
+    /// Whether the pack depends on the seed. The paper's only randomness is
+    /// the slack along the bottom edges: when no edge has slack to share out
+    /// (box sizes exact multiples of d, or a regular seed layer), every seed
+    /// gives the same pack.
+    pub seed_dependent: bool,
+    /// Why the simulation stopped.
+    pub stop: StopReason,
+}
+
+/// A packing of spheres in a box.
+///
+/// Arrays are parallel: sphere `i` has centre `centers[i]`, radius `radii[i]`,
+/// was placed by `rules[i]` and rests on `supports[i]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Packing {
+    /// The box.
+    pub fracture: Fracture,
+    /// Sphere centres.
+    pub centers: Vec<Point>,
+    /// Sphere radii.
+    pub radii: Vec<Real>,
+    /// The rule that placed each sphere.
+    pub rules: Vec<Rule>,
+    /// What each sphere rests on.
+    pub supports: Vec<Supports>,
+    /// Whether spheres must lie wholly below the top face (the default) or
+    /// only their centres; the checker's containment test follows it.
+    pub top: TopRule,
+    /// Summary numbers.
+    pub summary: Summary,
+}
+
+impl Packing {
+    /// A pack made elsewhere (a file, another tool), to check or analyse.
+    ///
+    /// Every sphere gets [`Rule::Imported`] and no recorded supports; the
+    /// checker finds supports from the contacts itself.
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] if the arrays differ in length, an invalid
+    /// box, or [`Error::InvalidSphere`] for a non-finite centre or a radius
+    /// that is not a positive finite number.
+    ///
+    /// # Example
+    /// ```
+    /// use proppack_core::{Fracture, Packing, math::point};
+    /// let pack = Packing::from_arrays(
+    ///     Fracture::new(1.0, 1.0, 1.0), vec![point(0.5, 0.5, 0.5)], vec![0.5]).unwrap();
+    /// assert_eq!(pack.len(), 1);
+    /// assert!(proppack_core::check(&pack).is_ok());
+    /// ```
+    pub fn from_arrays(fracture: Fracture, centers: Vec<Point>, radii: Vec<Real>) -> Result<Packing, Error> {
+        fracture.validate()?;
+        if radii.len() != centers.len() {
+            return Err(Error::LengthMismatch { name: "radii", found: radii.len(), expected: centers.len() });
+        }
+        for (index, (c, &r)) in centers.iter().zip(&radii).enumerate() {
+            if !c.is_finite() {
+                return Err(Error::InvalidSphere { index, reason: format!("centre {c} is not finite") });
+            }
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::InvalidSphere { index, reason: format!("radius {r} is not a positive finite number") });
+            }
+        }
+        let n = centers.len();
+        let summary = Summary {
+            count: n,
+            bottom_count: 0,
+            solid_fraction: solid_fraction(&fracture, &radii),
+            elapsed_seconds: 0.0,
+            seed: 0,
+            seed_dependent: false,
+            stop: StopReason::Imported,
+        };
+        Ok(Packing {
+            fracture,
+            centers,
+            radii,
+            rules: vec![Rule::Imported; n],
+            supports: vec![Supports::NONE; n],
+            top: TopRule::Contained,
+            summary,
+        })
+    }
+
+    /// Number of spheres.
+    pub fn len(&self) -> usize {
+        self.centers.len()
+    }
+
+    /// Whether the pack holds no sphere.
+    pub fn is_empty(&self) -> bool {
+        self.centers.is_empty()
+    }
+}
+
+/// Total sphere volume over box volume.
+pub(crate) fn solid_fraction(fracture: &Fracture, radii: &[Real]) -> Real {
+    let solid: Real = radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r).sum();
+    solid / fracture.volume()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn supports_round_trip() {
+        let items = [Support::Sphere(7), Support::Wall(Wall::YMax), Support::Wall(Wall::Floor)];
+        let s = Supports::new(&items);
+        assert_eq!(s.iter().collect::<Vec<_>>(), items);
+        assert_eq!(s.len(), 3);
+        assert_eq!(s.to_codes(), [7, -2 - 4, -2]);
+        assert!(Supports::NONE.is_empty());
+    }
+
+    #[test]
+    fn rule_codes_and_names_round_trip() {
+        for rule in Rule::ALL {
+            assert_eq!(Rule::from_code(rule as u8), Some(rule));
+            assert_eq!(Rule::from_name(rule.name()), Some(rule));
+        }
+        assert_eq!(Rule::from_code(200), None);
+    }
+}

@@ -1,0 +1,217 @@
+//! What to pack and how: the box, the particle size, and the options.
+//!
+//! Lengths are in one unit of the caller's choice (millimetres in the docs and
+//! the CLI); proppack never converts them. Axes follow the paper:
+//! x across the fracture width, y along its height, z along its length, and
+//! spheres are deposited along +z from the floor z = 0.
+
+use crate::error::{Error, positive};
+use crate::math::Real;
+
+/// The box-shaped fracture `[0, width] x [0, height] x [0, length]`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Fracture {
+    /// Fracture width `w_f`, along x (the closure-stress direction).
+    pub width: Real,
+    /// Fracture height `H_f`, along y.
+    pub height: Real,
+    /// Fracture length `L_f`, along z: the deposition direction.
+    pub length: Real,
+}
+
+impl Fracture {
+    /// A box of the given sizes.
+    pub const fn new(width: Real, height: Real, length: Real) -> Self {
+        Self { width, height, length }
+    }
+
+    /// The sizes as an array `[width, height, length]`, indexed by axis.
+    pub const fn size(&self) -> [Real; 3] {
+        [self.width, self.height, self.length]
+    }
+
+    /// The box volume.
+    pub fn volume(&self) -> Real {
+        self.width * self.height * self.length
+    }
+
+    /// Checks that every size is a finite positive number.
+    pub(crate) fn validate(&self) -> Result<(), Error> {
+        positive("width", self.width)?;
+        positive("height", self.height)?;
+        positive("length", self.length)?;
+        Ok(())
+    }
+}
+
+impl Default for Fracture {
+    /// A 5 x 20 x 20 mm slice of a fracture.
+    fn default() -> Self {
+        Self::new(5.0, 20.0, 20.0)
+    }
+}
+
+/// The box and the particles to pack into it.
+///
+/// # Example
+/// ```
+/// let scene = proppack_core::Scene::new(5.0, 20.0, 20.0, 0.6);
+/// assert_eq!(scene.fracture.width, 5.0);
+/// assert_eq!(scene.diameter, 0.6);
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Scene {
+    /// The box.
+    pub fracture: Fracture,
+    /// The particle diameter (the paper's `R`: a diameter, not a radius).
+    pub diameter: Real,
+}
+
+impl Scene {
+    /// A box `width x height x length` filled with spheres of one `diameter`.
+    pub const fn new(width: Real, height: Real, length: Real, diameter: Real) -> Self {
+        Self { fracture: Fracture::new(width, height, length), diameter }
+    }
+}
+
+impl Default for Scene {
+    /// A 5 x 20 x 20 mm slice of a 20/40 sand pack with d = 0.6 mm (about 13,000 spheres).
+    fn default() -> Self {
+        Self { fracture: Fracture::default(), diameter: 0.6 }
+    }
+}
+
+/// How the bottom layer (on the floor z = 0) is laid.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub enum BottomLayer {
+    /// The paper's rule: four corner spheres, the four edges filled with random
+    /// slack (Monte Carlo weights), then inward filling nearest to a side wall.
+    #[default]
+    MonteCarlo,
+    /// A square lattice of spacing d starting in the corner `(d/2, d/2)`. The
+    /// upper layers then grow as an FCC stacking (porosity 25.95 % in the bulk).
+    Square,
+    /// A hexagonal (triangular) lattice of spacing d, rows along x starting in
+    /// the corner `(d/2, d/2)`, odd rows shifted by d/2.
+    Hexagonal,
+    /// User-supplied floor centres `(x, y)`; their z is d/2.
+    Custom(Vec<[Real; 2]>),
+}
+
+/// Where the topmost spheres may end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum TopRule {
+    /// Every sphere lies wholly inside the box: centre z <= length - d/2.
+    #[default]
+    Contained,
+    /// The paper's literal text: centres up to the top face, z <= length
+    /// (the top layer pokes out of the box by up to d/2).
+    CentreInside,
+}
+
+/// Default for [`Options::particle_limit`]: 50 million spheres, about 6 GB at
+/// the ~120 bytes per sphere a simulation peaks at, which leaves room on a
+/// 24 GiB machine for copies made by Python or analysis.
+pub const DEFAULT_PARTICLE_LIMIT: usize = 50_000_000;
+
+/// How a simulation runs.
+///
+/// # Example
+/// ```
+/// use proppack_core::Options;
+/// let options = Options { seed: 7, max_particles: Some(100), ..Options::default() };
+/// assert_eq!(options.seed, 7);
+/// ```
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Options {
+    /// Seed of the ChaCha8 random stream (the edge slack of the bottom layer).
+    pub seed: u64,
+    /// Stop after this many spheres (including the bottom layer).
+    pub max_particles: Option<usize>,
+    /// How the bottom layer is laid.
+    pub bottom: BottomLayer,
+    /// Where the topmost spheres may end.
+    pub top: TopRule,
+    /// Refuse scenes whose estimated sphere count exceeds this, before
+    /// allocating anything (see [`DEFAULT_PARTICLE_LIMIT`]).
+    pub particle_limit: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            max_particles: None,
+            bottom: BottomLayer::MonteCarlo,
+            top: TopRule::Contained,
+            particle_limit: DEFAULT_PARTICLE_LIMIT,
+        }
+    }
+}
+
+impl Options {
+    /// Default options with the given seed.
+    pub fn with_seed(seed: u64) -> Self {
+        Self { seed, ..Self::default() }
+    }
+}
+
+/// The largest box side, in particle diameters. Beyond it, f64 coordinates
+/// (about 16 significant digits) could no longer resolve the overlap
+/// tolerance of 1e-9 d.
+pub const MAX_SIDE_IN_DIAMETERS: Real = 1e6;
+
+/// Solid fraction used to estimate sphere counts up front (slightly above the
+/// bulk of a sequential pack, so that the estimate errs high for the limit).
+const ESTIMATE_SOLID_FRACTION: Real = 0.62;
+
+/// Bytes per sphere at the peak of a simulation, for the memory estimate in
+/// [`Error::TooManyParticles`] (measured; see BENCHMARKS.md).
+pub(crate) const PEAK_BYTES_PER_SPHERE: Real = 120.0;
+
+/// Rough number of spheres the scene will hold (for limits and progress).
+pub(crate) fn estimate_count(fracture: &Fracture, diameter: Real) -> Real {
+    let sphere = std::f64::consts::PI / 6.0 * diameter.powi(3);
+    // A wall spoils about a quarter diameter of packing next to it.
+    let shrink = |side: Real| (side - 0.25 * diameter).max(diameter);
+    ESTIMATE_SOLID_FRACTION * shrink(fracture.width) * shrink(fracture.height) * shrink(fracture.length)
+        / sphere
+}
+
+/// Validates a scene and its options; returns the estimated sphere count.
+pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<Real, Error> {
+    scene.fracture.validate()?;
+    let d = positive("diameter", scene.diameter)?;
+    for (name, value) in [("width", scene.fracture.width), ("height", scene.fracture.height), ("length", scene.fracture.length)] {
+        if value < d {
+            return Err(Error::BoxTooSmall { name, value, diameter: d });
+        }
+        if value / d > MAX_SIDE_IN_DIAMETERS {
+            return Err(Error::InvalidParameter {
+                name,
+                value,
+                rule: "must be at most 1e6 particle diameters (f64 coordinates resolve 1e-9 d only that far)",
+            });
+        }
+    }
+    if options.max_particles == Some(0) {
+        return Err(Error::InvalidParameter {
+            name: "max_particles",
+            value: 0.0,
+            rule: "must be at least 1 (or unset for no limit)",
+        });
+    }
+    let full = estimate_count(&scene.fracture, d);
+    // The neighbour grid spans the whole floor, so the floor's own size is
+    // capped even when `max_particles` would stop the run early.
+    let floor = estimate_count(&Fracture::new(scene.fracture.width, scene.fracture.height, d), d);
+    let estimate = options.max_particles.map_or(full, |m| full.min(m as Real)).max(floor.min(full));
+    if estimate > options.particle_limit as Real {
+        return Err(Error::TooManyParticles {
+            estimate,
+            bytes_estimate: estimate * PEAK_BYTES_PER_SPHERE,
+            limit: options.particle_limit,
+        });
+    }
+    Ok(full)
+}
