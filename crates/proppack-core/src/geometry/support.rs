@@ -13,7 +13,7 @@
 //! them hold it with one force exactly zero.
 
 use super::FORCE_TOLERANCE;
-use crate::math::Vector;
+use crate::math::{Real, Vector};
 
 const UP: Vector = Vector::Z;
 
@@ -29,6 +29,26 @@ pub fn held_by_three(n1: Vector, n2: Vector, n3: Vector) -> bool {
     let l2 = n3.cross(n1).z / det;
     let l3 = n1.cross(n2).z / det;
     l1 >= -FORCE_TOLERANCE && l2 >= -FORCE_TOLERANCE && l3 >= -FORCE_TOLERANCE
+}
+
+/// [`held_by_three`] for normals `v_i / rho_i` given unnormalised, without
+/// dividing: the hot loop's version. `v_i` is the vector from the i-th
+/// contact's centre to the sphere, `rho_i` its length.
+///
+/// The unit-normal forces are `lambda_i = rho_i (v_j x v_k)_z / det(v)`.
+#[inline]
+pub fn held_by_three_unnormalised(v: [Vector; 3], rho: [Real; 3]) -> bool {
+    let c12 = v[1].cross(v[2]);
+    let det = v[0].dot(c12);
+    let scale = rho[0] * rho[1] * rho[2];
+    if det.abs() < 1e-12 * scale {
+        return held_by_three(v[0] / rho[0], v[1] / rho[1], v[2] / rho[2]);
+    }
+    let z0 = c12.z;
+    let z1 = v[2].x * v[0].y - v[2].y * v[0].x;
+    let z2 = v[0].x * v[1].y - v[0].y * v[1].x;
+    let (sign, tol) = (det.signum(), FORCE_TOLERANCE * det.abs());
+    rho[0] * z0 * sign >= -tol && rho[1] * z1 * sign >= -tol && rho[2] * z2 * sign >= -tol
 }
 
 /// Whether `e_z` is a non-negative combination of the two unit normals.
@@ -114,6 +134,20 @@ mod tests {
         assert!(is_held(&[n(1.0, 1.0), n(-1.0, -1.0)]));
         // Two side-by-side neighbours do not.
         assert!(!is_held(&[n(1.0, 1.0), n(-1.0, 1.0)]));
+    }
+
+    #[test]
+    fn unnormalised_agrees_with_unit_normals() {
+        let cases = [
+            [Vector::new(-0.5, 0.1, 0.8), Vector::new(0.4, -0.6, 0.7), Vector::new(0.3, 0.5, 0.9)],
+            [Vector::new(-0.5, 0.1, 0.8), Vector::new(-0.4, -0.6, 0.7), Vector::new(-0.3, 0.5, 0.9)],
+            [Vector::new(0.0, 0.0, 1.0), Vector::new(1.0, 0.0, 0.0), Vector::new(0.0, 1.0, 0.0)],
+        ];
+        for v in cases {
+            let rho = v.map(|x| x.length());
+            let unit = held_by_three(v[0] / rho[0], v[1] / rho[1], v[2] / rho[2]);
+            assert_eq!(held_by_three_unnormalised(v, rho), unit, "{v:?}");
+        }
     }
 
     #[test]

@@ -71,6 +71,32 @@ pub fn three_spheres(p: [Point; 3], rho: [Real; 3]) -> Option<[Point; 2]> {
     Some([p[0] + lo, p[0] + hi])
 }
 
+/// The upper root of [`three_spheres`], specialised for the packer's hot loop.
+///
+/// Works in the frame of the first sphere: `a` and `b` are the other two
+/// centres relative to it, `aa = |a|^2`, `bb = |b|^2`, and
+/// `pa = (|a|^2 + rho0^2 - rho_a^2) / 2`, `pb` likewise (the right-hand sides
+/// of the linear equations `x . a = pa`, `x . b = pb` that the tangency
+/// conditions reduce to). The caller computes these once per neighbour. One
+/// division and one square root; returns the root relative to the first sphere.
+///
+/// With `n = a x b` and `f = pa (b x n) + pb (n x a)`, the foot of the roots
+/// is `f / |n|^2` and the roots are `(f +- n sqrt(rho0^2 |n|^2 - |f|^2 / |n|^2)) / |n|^2`.
+#[inline]
+pub fn three_spheres_upper(rho0: Real, a: Vector, aa: Real, pa: Real, b: Vector, bb: Real, pb: Real) -> Option<Vector> {
+    let n = a.cross(b);
+    let nn = n.dot(n);
+    if !(nn > COLLINEAR_EPS * aa * bb) {
+        return None;
+    }
+    let f = b.cross(n) * pa + n.cross(a) * pb;
+    let inv = 1.0 / nn;
+    let scale = rho0 * rho0 * nn;
+    let t = touch_sqrt(scale - f.dot(f) * inv, scale)?;
+    let up = if n.z >= 0.0 { n } else { -n };
+    Some((f + up * t) * inv)
+}
+
 /// The two axes other than `axis`, in increasing order.
 const fn others(axis: usize) -> (usize, usize) {
     match axis {
@@ -150,6 +176,17 @@ mod tests {
         let height = (2.0f64 / 3.0).sqrt();
         assert!((hi.z - height).abs() < 1e-15 && (lo.z + height).abs() < 1e-15);
         assert!(residual(hi, &p.map(|q| (q, 1.0))) < 1e-15);
+    }
+
+    #[test]
+    fn hot_loop_solver_agrees_with_reference() {
+        let p = [point(0.3, 0.1, 0.5), point(1.2, 0.2, 0.55), point(0.7, 0.9, 0.45)];
+        let rho = [1.0, 0.9, 1.1];
+        let [_, top] = three_spheres(p, rho).unwrap();
+        let (a, b) = (p[1] - p[0], p[2] - p[0]);
+        let power = |v: Vector, r: Real| 0.5 * (v.dot(v) + rho[0] * rho[0] - r * r);
+        let fast = three_spheres_upper(rho[0], a, a.dot(a), power(a, rho[1]), b, b.dot(b), power(b, rho[2])).unwrap();
+        assert!((fast + p[0] - top).length() < 1e-15);
     }
 
     #[test]

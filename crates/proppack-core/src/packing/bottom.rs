@@ -221,7 +221,7 @@ impl Engine<'_> {
         let stamp = self.len() as u32;
         let walls = self.side_walls(r);
         let mut push = |engine: &Self, c: Point, support: Support| {
-            if engine.inside_sideways(c, r) && engine.clear_of_neighbours(c, r) {
+            if engine.inside_sideways(c, r) && engine.clear_of_neighbours(c - ps, r) {
                 let wall_distance = c.x.min(c.y).min(engine.size[0] - c.x).min(engine.size[1] - c.y);
                 let supports = Supports::new(&[Support::Wall(Wall::Floor), Support::Sphere(s), support]);
                 queue.push(Candidate { center: c, priority: wall_distance, stamp, supports, rule: Rule::FloorFill });
@@ -231,7 +231,7 @@ impl Engine<'_> {
             if e.id as usize >= s {
                 continue;
             }
-            if let Some(roots) = two_spheres_plane(ps, rho_s, e.center, e.radius + r, Z, r) {
+            if let Some(roots) = two_spheres_plane(ps, rho_s, ps + e.rel, e.radius + r, Z, r) {
                 for c in roots {
                     push(self, c, Support::Sphere(e.id as usize));
                 }

@@ -52,16 +52,10 @@ impl Grid {
     /// Calls `f` on every sphere in the cells that meet the cube of half-side
     /// `reach` around `p`, until `f` breaks. The caller tests distances.
     pub fn visit<B>(&self, p: Point, reach: Real, mut f: impl FnMut(&Entry) -> ControlFlow<B>) -> ControlFlow<B> {
-        let lo = |v: Real, n: usize| self.coord(v - reach, n);
-        let hi = |v: Real, n: usize| self.coord(v + reach, n);
-        let slab = self.nx * self.ny;
-        let allocated_slabs = self.cells.len() / slab;
-        if allocated_slabs == 0 {
+        let Some([(x0, x1), (y0, y1), (z0, z1)]) = self.cell_range(p, reach) else {
             return ControlFlow::Continue(());
-        }
-        let (z0, z1) = (lo(p.z, self.nz), hi(p.z, self.nz).min(allocated_slabs - 1));
-        let (y0, y1) = (lo(p.y, self.ny), hi(p.y, self.ny));
-        let (x0, x1) = (lo(p.x, self.nx), hi(p.x, self.nx));
+        };
+        let slab = self.nx * self.ny;
         for iz in z0..=z1 {
             for iy in y0..=y1 {
                 let row = iz * slab + iy * self.nx;
@@ -73,6 +67,43 @@ impl Grid {
             }
         }
         ControlFlow::Continue(())
+    }
+
+    /// Like [`Grid::visit`], but only for spheres with `id >= since`. Cells
+    /// list their spheres in insertion order, which is id order, so each cell
+    /// is read backwards and left at the first older sphere: checking a
+    /// candidate against the few spheres placed after it costs a handful of
+    /// reads instead of a full neighbourhood scan.
+    pub fn visit_since<B>(&self, p: Point, reach: Real, since: u32, mut f: impl FnMut(&Entry) -> ControlFlow<B>) -> ControlFlow<B> {
+        let Some([(x0, x1), (y0, y1), (z0, z1)]) = self.cell_range(p, reach) else {
+            return ControlFlow::Continue(());
+        };
+        let slab = self.nx * self.ny;
+        for iz in z0..=z1 {
+            for iy in y0..=y1 {
+                let row = iz * slab + iy * self.nx;
+                for cell in &self.cells[row + x0..=row + x1] {
+                    for e in cell.iter().rev().take_while(|e| e.id >= since) {
+                        f(e)?;
+                    }
+                }
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// The inclusive cell index ranges along x, y, z of the cube of half-side
+    /// `reach` around `p`, clipped to the allocated slabs; `None` if empty.
+    fn cell_range(&self, p: Point, reach: Real) -> Option<[(usize, usize); 3]> {
+        let slab = self.nx * self.ny;
+        let allocated_slabs = self.cells.len() / slab;
+        let z0 = self.coord(p.z - reach, self.nz);
+        if allocated_slabs == 0 || z0 >= allocated_slabs {
+            return None;
+        }
+        let range = |v: Real, n: usize| (self.coord(v - reach, n), self.coord(v + reach, n));
+        let (_, z1) = range(p.z, self.nz);
+        Some([range(p.x, self.nx), range(p.y, self.ny), (z0, z1.min(allocated_slabs - 1))])
     }
 }
 
@@ -97,6 +128,12 @@ mod tests {
         assert_eq!(seen, vec![0, 3]);
         let found = grid.visit(point(1.0, 1.0, 49.0), 1.5, |e| if e.id == 2 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) });
         assert!(found.is_break());
+        let mut recent = Vec::new();
+        let _ = grid.visit_since::<()>(point(1.0, 1.0, 1.0), 2.0, 3, |e| {
+            recent.push(e.id);
+            ControlFlow::Continue(())
+        });
+        assert_eq!(recent, vec![3]);
         // Queries above the highest slab are empty, not out of bounds.
         assert!(grid.visit::<()>(point(1.0, 1.0, 99.0), 0.5, |_| ControlFlow::Break(())).is_continue());
     }

@@ -90,6 +90,8 @@ pub fn simulate_with(
         stop: None,
         observer: &mut observer,
         neighbours: Vec::new(),
+        caps: Vec::new(),
+        containers: Vec::new(),
     };
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
     let seed_dependent = engine.lay_bottom(&options.bottom, &mut rng)?;
@@ -132,6 +134,17 @@ struct Plane {
     normal: Point,
 }
 
+/// A neighbour of the sphere whose candidates are being made, in that sphere's frame.
+#[derive(Debug, Clone, Copy)]
+struct Near {
+    /// Centre relative to the sphere.
+    rel: Point,
+    /// `|rel|^2`.
+    rr: Real,
+    radius: Real,
+    id: u32,
+}
+
 /// The state of one simulation, in units of the particle diameter.
 struct Engine<'o> {
     /// The caller's length of one internal unit (the particle diameter).
@@ -151,7 +164,11 @@ struct Engine<'o> {
     stop: Option<StopReason>,
     observer: &'o mut dyn FnMut(Progress) -> ControlFlow<()>,
     /// Scratch buffer for neighbour lists.
-    neighbours: Vec<Entry>,
+    neighbours: Vec<Near>,
+    /// Scratch buffer for the neighbours' caps (axis, cos, sin).
+    caps: Vec<(Point, Real, Real)>,
+    /// Scratch buffer for the caps large enough to hide others.
+    containers: Vec<(Point, Real, Real)>,
 }
 
 impl Engine<'_> {
@@ -195,8 +212,9 @@ impl Engine<'_> {
     }
 
     /// Fills `self.neighbours` with every sphere (other than `id`) that a new
-    /// sphere of radius `r` could touch together with the sphere `(p, rp)`.
-    /// These are also all the spheres that could overlap such a new sphere.
+    /// sphere of radius `r` could touch together with the sphere `(p, rp)`,
+    /// as seen from `p`. These are also all the spheres that could overlap
+    /// such a new sphere.
     fn gather(&mut self, id: u32, p: Point, rp: Real, r: Real) {
         let max_radius = 0.5;
         let reach = rp + 2.0 * r + max_radius;
@@ -204,19 +222,22 @@ impl Engine<'_> {
         neighbours.clear();
         let _ = self.grid.visit::<()>(p, reach, |e| {
             let limit = rp + e.radius + 2.0 * r;
-            if e.id != id && (e.center - p).length_squared() < limit * limit {
-                neighbours.push(*e);
+            let rel = e.center - p;
+            let rr = rel.length_squared();
+            if e.id != id && rr < limit * limit {
+                neighbours.push(Near { rel, rr, radius: e.radius, id: e.id });
             }
             ControlFlow::Continue(())
         });
         self.neighbours = neighbours;
     }
 
-    /// Whether a sphere `(c, r)` overlaps none of `self.neighbours`.
+    /// Whether a sphere of radius `r` at `c` (relative to the centre the
+    /// neighbours were gathered around) overlaps none of them.
     fn clear_of_neighbours(&self, c: Point, r: Real) -> bool {
         self.neighbours.iter().all(|e| {
             let limit = r + e.radius - PLACEMENT_TOLERANCE;
-            (e.center - c).length_squared() >= limit * limit
+            (e.rel - c).length_squared() >= limit * limit
         })
     }
 
@@ -224,9 +245,9 @@ impl Engine<'_> {
     fn clear_since(&self, c: Point, r: Real, since: u32) -> bool {
         let max_radius = 0.5;
         self.grid
-            .visit(c, r + max_radius, |e| {
+            .visit_since(c, r + max_radius, since, |e| {
                 let limit = r + e.radius - PLACEMENT_TOLERANCE;
-                if e.id >= since && (e.center - c).length_squared() < limit * limit {
+                if (e.center - c).length_squared() < limit * limit {
                     ControlFlow::Break(())
                 } else {
                     ControlFlow::Continue(())
