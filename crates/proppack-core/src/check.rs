@@ -256,7 +256,11 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
         report.max_outside = report.max_outside.max(outside / d_max);
         if outside > overlap_tol {
             report.outside += 1;
-            violations.push(Violation { sphere: i, kind: ViolationKind::OutsideBox { wall: outside_wall }, amount: outside / d_max });
+            violations.push(Violation {
+                sphere: i,
+                kind: ViolationKind::OutsideBox { wall: outside_wall },
+                amount: outside / d_max,
+            });
         }
         if !is_held(&normals) {
             report.suspended += 1;

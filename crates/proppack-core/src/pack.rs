@@ -307,7 +307,10 @@ impl Packing {
                 return Err(Error::InvalidSphere { index, reason: format!("centre {c} is not finite") });
             }
             if !(r.is_finite() && r > 0.0) {
-                return Err(Error::InvalidSphere { index, reason: format!("radius {r} is not a positive finite number") });
+                return Err(Error::InvalidSphere {
+                    index,
+                    reason: format!("radius {r} is not a positive finite number"),
+                });
             }
         }
         let n = centers.len();

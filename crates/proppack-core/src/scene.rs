@@ -174,15 +174,16 @@ pub(crate) fn estimate_count(fracture: &Fracture, diameter: Real) -> Real {
     let sphere = std::f64::consts::PI / 6.0 * diameter.powi(3);
     // A wall spoils about a quarter diameter of packing next to it.
     let shrink = |side: Real| (side - 0.25 * diameter).max(diameter);
-    ESTIMATE_SOLID_FRACTION * shrink(fracture.width) * shrink(fracture.height) * shrink(fracture.length)
-        / sphere
+    ESTIMATE_SOLID_FRACTION * shrink(fracture.width) * shrink(fracture.height) * shrink(fracture.length) / sphere
 }
 
 /// Validates a scene and its options; returns the estimated sphere count.
 pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<Real, Error> {
     scene.fracture.validate()?;
     let d = positive("diameter", scene.diameter)?;
-    for (name, value) in [("width", scene.fracture.width), ("height", scene.fracture.height), ("length", scene.fracture.length)] {
+    for (name, value) in
+        [("width", scene.fracture.width), ("height", scene.fracture.height), ("length", scene.fracture.length)]
+    {
         if value < d {
             return Err(Error::BoxTooSmall { name, value, diameter: d });
         }

@@ -144,7 +144,7 @@ mod tests {
             [Vector::new(0.0, 0.0, 1.0), Vector::new(1.0, 0.0, 0.0), Vector::new(0.0, 1.0, 0.0)],
         ];
         for v in cases {
-            let rho = v.map(|x| x.length());
+            let rho = v.map(Vector::length);
             let unit = held_by_three(v[0] / rho[0], v[1] / rho[1], v[2] / rho[2]);
             assert_eq!(held_by_three_unnormalised(v, rho), unit, "{v:?}");
         }

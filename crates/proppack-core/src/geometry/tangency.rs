@@ -57,7 +57,8 @@ pub fn three_spheres(p: [Point; 3], rho: [Real; 3]) -> Option<[Point; 2]> {
     let (aa, bb) = (a.dot(a), b.dot(b));
     let n = a.cross(b);
     let nn = n.dot(n);
-    if !(nn > COLLINEAR_EPS * aa * bb) {
+    // (Written to reject NaN too.)
+    if nn.is_nan() || nn <= COLLINEAR_EPS * aa * bb {
         return None;
     }
     let r2 = rho[0] * rho[0];
@@ -86,7 +87,8 @@ pub fn three_spheres(p: [Point; 3], rho: [Real; 3]) -> Option<[Point; 2]> {
 pub fn three_spheres_upper(rho0: Real, a: Vector, aa: Real, pa: Real, b: Vector, bb: Real, pb: Real) -> Option<Vector> {
     let n = a.cross(b);
     let nn = n.dot(n);
-    if !(nn > COLLINEAR_EPS * aa * bb) {
+    // (Written to reject NaN too.)
+    if nn.is_nan() || nn <= COLLINEAR_EPS * aa * bb {
         return None;
     }
     let f = b.cross(n) * pa + n.cross(a) * pb;
@@ -120,7 +122,7 @@ pub fn two_spheres_plane(p1: Point, rho1: Real, p2: Point, rho2: Real, axis: usi
     // Circles of radii s1, s2 around the projections of p1 and p2 (local frame at p1).
     let (eu, ev) = (p2[u] - p1[u], p2[v] - p1[v]);
     let ll = eu * eu + ev * ev;
-    if !(ll > 0.0) {
+    if ll.is_nan() || ll <= 0.0 {
         return None;
     }
     let t = 0.5 * (ll + s1 * s1 - s2 * s2) / ll;
@@ -141,7 +143,14 @@ pub fn two_spheres_plane(p1: Point, rho1: Real, p2: Point, rho2: Real, axis: usi
 /// Centres at distance `rho1` from a sphere with fixed coordinates along two
 /// axes (eqs. 18, 19, 24, 25 for two side walls; eq. 16 when the second plane
 /// goes through the sphere's own centre). Roots ordered along the free axis.
-pub fn sphere_two_planes(p1: Point, rho1: Real, axis_a: usize, value_a: Real, axis_b: usize, value_b: Real) -> Option<[Point; 2]> {
+pub fn sphere_two_planes(
+    p1: Point,
+    rho1: Real,
+    axis_a: usize,
+    value_a: Real,
+    axis_b: usize,
+    value_b: Real,
+) -> Option<[Point; 2]> {
     debug_assert_ne!(axis_a, axis_b);
     let free = 3 - axis_a - axis_b;
     let da = value_a - p1[axis_a];

@@ -70,7 +70,8 @@ impl Engine<'_> {
             BottomLayer::MonteCarlo => self.lay_corners_and_edges(rng),
             BottomLayer::Square => {
                 let (nx, ny) = (fit_count(self.size[0], 2.0 * r), fit_count(self.size[1], 2.0 * r));
-                let layer = (0..ny).flat_map(|j| (0..nx).map(move |i| [r + 2.0 * r * i as Real, r + 2.0 * r * j as Real]));
+                let layer =
+                    (0..ny).flat_map(|j| (0..nx).map(move |i| [r + 2.0 * r * i as Real, r + 2.0 * r * j as Real]));
                 self.lay_seed_layer(layer);
                 false
             }
@@ -118,6 +119,9 @@ impl Engine<'_> {
             corners.push(point(x_far, y_far, r));
         }
         for c in corners {
+            if self.stop.is_some() {
+                break;
+            }
             self.place(c, r, Rule::Corner, floor);
         }
         let inner = |v: &[Real]| v.len().saturating_sub(2);

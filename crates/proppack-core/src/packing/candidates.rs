@@ -85,7 +85,13 @@ mod tests {
     use crate::math::point;
 
     fn cand(priority: Real, y: Real) -> Candidate {
-        Candidate { center: point(0.0, y, priority), priority, stamp: 0, supports: Supports::NONE, rule: Rule::ThreeSpheres }
+        Candidate {
+            center: point(0.0, y, priority),
+            priority,
+            stamp: 0,
+            supports: Supports::NONE,
+            rule: Rule::ThreeSpheres,
+        }
     }
 
     #[test]

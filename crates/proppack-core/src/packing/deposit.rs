@@ -74,9 +74,7 @@ impl Engine<'_> {
         let mut caps = caps.iter();
         self.neighbours.retain(|_| {
             let Some(&(ua, ca, sa)) = caps.next() else { return true };
-            !containers
-                .iter()
-                .any(|&(uk, ck, sk)| ck < ca && ua.dot(uk) >= ck * ca + sk * sa + CONTAINMENT_MARGIN)
+            !containers.iter().any(|&(uk, ck, sk)| ck < ca && ua.dot(uk) >= ck * ca + sk * sa + CONTAINMENT_MARGIN)
         });
     }
 

@@ -74,7 +74,13 @@ impl Grid {
     /// is read backwards and left at the first older sphere: checking a
     /// candidate against the few spheres placed after it costs a handful of
     /// reads instead of a full neighbourhood scan.
-    pub fn visit_since<B>(&self, p: Point, reach: Real, since: u32, mut f: impl FnMut(&Entry) -> ControlFlow<B>) -> ControlFlow<B> {
+    pub fn visit_since<B>(
+        &self,
+        p: Point,
+        reach: Real,
+        since: u32,
+        mut f: impl FnMut(&Entry) -> ControlFlow<B>,
+    ) -> ControlFlow<B> {
         let Some([(x0, x1), (y0, y1), (z0, z1)]) = self.cell_range(p, reach) else {
             return ControlFlow::Continue(());
         };
@@ -120,16 +126,18 @@ mod tests {
             grid.insert(Entry { center: p, radius: 0.5, id: i as u32 });
         }
         let mut seen = Vec::new();
-        let _ = grid.visit::<()>(point(1.0, 1.0, 1.0), 2.0, |e| {
+        let _ = grid.visit::<()>(point(1.0, 1.0, 1.5), 1.5, |e| {
             seen.push(e.id);
             ControlFlow::Continue(())
         });
         seen.sort_unstable();
         assert_eq!(seen, vec![0, 3]);
-        let found = grid.visit(point(1.0, 1.0, 49.0), 1.5, |e| if e.id == 2 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) });
+        let found = grid.visit(point(1.0, 1.0, 49.0), 1.5, |e| {
+            if e.id == 2 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+        });
         assert!(found.is_break());
         let mut recent = Vec::new();
-        let _ = grid.visit_since::<()>(point(1.0, 1.0, 1.0), 2.0, 3, |e| {
+        let _ = grid.visit_since::<()>(point(1.0, 1.0, 1.5), 1.5, 3, |e| {
             recent.push(e.id);
             ControlFlow::Continue(())
         });

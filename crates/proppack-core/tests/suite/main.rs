@@ -1,6 +1,8 @@
-//! Integration tests of proppack-core, one binary (see ../../../../shared conventions).
+//! Integration tests of proppack-core, one binary (as parry and jiff do).
 //! Every test that builds a packing calls `proppack_core::check` on it.
 
 mod analysis;
+mod errors;
+mod geometry;
 mod io;
 mod packing;

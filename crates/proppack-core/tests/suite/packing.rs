@@ -1,1 +1,251 @@
-//! Integration tests: packing.
+//! The simulation: every pack passes the checker; regular seed layers give
+//! the paper's regular arrangements; randomness, determinism and scaling.
+
+use std::ops::ControlFlow;
+
+use proppack_core::math::Real;
+use proppack_core::{
+    BottomLayer, CheckOptions, Options, Packing, Rule, Scene, StopReason, Support, TopRule, check, inspect, simulate,
+    simulate_with,
+};
+use proptest::prelude::*;
+
+fn pack(scene: &Scene, options: &Options) -> Packing {
+    let pack = simulate(scene, options).expect("valid scene");
+    if let Err(v) = check(&pack) {
+        panic!("{scene:?} {options:?}: {v}");
+    }
+    pack
+}
+
+fn csv_bytes(p: &Packing) -> Vec<u8> {
+    let mut out = Vec::new();
+    for (c, r) in p.centers.iter().zip(&p.radii) {
+        out.extend_from_slice(format!("{:?},{:?},{:?},{:?}\n", c.x, c.y, c.z, r).as_bytes());
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Random scenes, half of them thin fractures (width between d and 3d).
+    #[test]
+    fn random_scenes_pass_the_checker(
+        thin in any::<bool>(),
+        w in 1.0f64..6.0,
+        h in 1.0f64..8.0,
+        l in 1.0f64..6.0,
+        d in prop::sample::select(vec![1e-3, 0.6, 1.0, 250.0]),
+        seed in any::<u64>(),
+    ) {
+        let w = if thin { 1.0 + (w - 1.0) * 0.4 } else { w };
+        let scene = Scene::new(w * d, h * d, l * d, d);
+        let p = simulate(&scene, &Options::with_seed(seed)).unwrap();
+        let report = inspect(&p, &CheckOptions::default());
+        prop_assert!(report.is_valid(), "{scene:?} seed {seed}: {:?}", report.violations);
+        prop_assert!(report.max_support_residual < 1e-12, "residual {}", report.max_support_residual);
+        prop_assert!(p.centers.iter().all(|c| c.is_finite()));
+        prop_assert_eq!(p.summary.stop, StopReason::Full);
+    }
+}
+
+#[test]
+fn square_seed_layer_grows_fcc() {
+    // 8 x 8 spheres on the floor of an exact 8 d x 8 d box: square layers
+    // offset by (d/2, d/2) at spacing d / sqrt 2, every interior sphere with
+    // 12 contacts (FCC).
+    let d = 1.0;
+    let scene = Scene::new(8.0, 8.0, 8.0, d);
+    let p = pack(&scene, &Options { bottom: BottomLayer::Square, ..Options::default() });
+    assert!(!p.summary.seed_dependent);
+    let spacing = d / 2f64.sqrt();
+    for c in &p.centers {
+        let layer = (c.z - 0.5) / spacing;
+        assert!((layer - layer.round()).abs() < 1e-9, "centre {c} off the FCC layers");
+        let shift = if layer.round() as i64 % 2 == 0 { 0.5 } else { 1.0 };
+        for v in [c.x, c.y] {
+            let cell = v - shift;
+            assert!((cell - cell.round()).abs() < 1e-9, "centre {c} off the square lattice of its layer");
+        }
+    }
+    let coordination = contacts(&p);
+    let interior: Vec<usize> = (0..p.len())
+        .filter(|&i| {
+            let c = p.centers[i];
+            c.x > 1.4
+                && c.x < 6.6
+                && c.y > 1.4
+                && c.y < 6.6
+                && c.z > 1.2
+                && c.z < p.centers.iter().map(|c| c.z).fold(0.0, Real::max) - 1.0
+        })
+        .collect();
+    assert!(interior.len() > 50);
+    for i in interior {
+        assert_eq!(coordination[i], 12, "sphere {i} at {}", p.centers[i]);
+    }
+}
+
+/// Contacts per sphere within 1e-9 d (brute force: these packs are small).
+fn contacts(p: &Packing) -> Vec<usize> {
+    let n = p.len();
+    let mut z = vec![0; n];
+    for i in 0..n {
+        for j in i + 1..n {
+            if (p.centers[i] - p.centers[j]).length() <= p.radii[i] + p.radii[j] + 1e-9 {
+                z[i] += 1;
+                z[j] += 1;
+            }
+        }
+    }
+    z
+}
+
+#[test]
+fn hexagonal_seed_layer_is_valid_and_deterministic() {
+    let scene = Scene::new(6.0, 6.0, 5.0, 1.0);
+    let options = Options { bottom: BottomLayer::Hexagonal, ..Options::default() };
+    let a = pack(&scene, &options);
+    let b = pack(&scene, &Options { seed: 99, ..options });
+    assert_eq!(csv_bytes(&a), csv_bytes(&b), "no randomness in a regular layer");
+    // The second layer sits in the hexagonal pockets, sqrt(2/3) d above the first.
+    let pocket = 0.5 + (2.0f64 / 3.0).sqrt();
+    assert!(a.centers.iter().any(|c| (c.z - pocket).abs() < 1e-12));
+}
+
+#[test]
+fn custom_seed_layer_is_kept_and_completed() {
+    let scene = Scene::new(4.0, 4.0, 3.0, 1.0);
+    let centres = vec![[0.5, 0.5], [2.0, 2.0]];
+    let p = pack(&scene, &Options { bottom: BottomLayer::Custom(centres), ..Options::default() });
+    assert_eq!(p.rules[0], Rule::SeedLayer);
+    assert_eq!((p.centers[1].x, p.centers[1].y, p.centers[1].z), (2.0, 2.0, 0.5));
+    // The floor is then filled up to the paper's rule.
+    assert!(p.rules[..p.summary.bottom_count].contains(&Rule::FloorFill));
+}
+
+#[test]
+fn bottom_layer_follows_the_paper() {
+    let d = 0.6;
+    let scene = Scene::new(5.0, 7.0, 2.0, d);
+    let p = pack(&scene, &Options::with_seed(5));
+    let bottom = p.summary.bottom_count;
+    assert!(p.centers[..bottom].iter().all(|c| (c.z - d / 2.0).abs() < 1e-15));
+    assert!(p.centers[bottom..].iter().all(|c| c.z > d / 2.0 + 0.1));
+    let corners: Vec<_> = p.rules.iter().filter(|&&r| r == Rule::Corner).collect();
+    assert_eq!(corners.len(), 4);
+    // floor(5/0.6) = 8 along x, floor(7/0.6) = 11 along y: 2*8 + 2*11 - 4 edge and corner spheres.
+    let edge = p.rules.iter().filter(|&&r| r == Rule::Edge || r == Rule::Corner).count();
+    assert_eq!(edge, 2 * 8 + 2 * 11 - 4);
+    // Edge spheres touch their wall and their neighbours never overlap.
+    for i in 0..bottom {
+        let c = p.centers[i];
+        if p.rules[i] == Rule::Edge {
+            let wall_distance = c.x.min(c.y).min(5.0 - c.x).min(7.0 - c.y);
+            assert!((wall_distance - d / 2.0).abs() < 1e-12);
+        }
+    }
+    assert!(p.summary.seed_dependent);
+    // Every upper sphere is held by recorded supports below it.
+    for i in bottom..p.len() {
+        for s in p.supports[i].iter() {
+            if let Support::Sphere(j) = s {
+                assert!(j < i);
+            }
+        }
+    }
+}
+
+#[test]
+fn inward_fill_prefers_positions_near_a_wall() {
+    // Exact multiples give touching edge rows; the first filled sphere sits
+    // in a triangular pocket next to an edge row, not in a square pocket.
+    let p = pack(&Scene::new(6.0, 6.0, 1.0, 1.0), &Options::default());
+    let first = p.rules.iter().position(|&r| r == Rule::FloorFill).unwrap();
+    let c = p.centers[first];
+    let wall_distance = c.x.min(c.y).min(6.0 - c.x).min(6.0 - c.y);
+    assert!((wall_distance - (0.5 + 3f64.sqrt() / 2.0)).abs() < 1e-12, "first fill at {c}");
+}
+
+#[test]
+fn same_seed_same_bytes_and_seed_matters() {
+    let scene = Scene::new(3.1, 5.3, 4.0, 0.6);
+    let a = pack(&scene, &Options::with_seed(11));
+    let b = pack(&scene, &Options::with_seed(11));
+    let c = pack(&scene, &Options::with_seed(12));
+    assert_eq!(csv_bytes(&a), csv_bytes(&b));
+    assert_ne!(csv_bytes(&a), csv_bytes(&c));
+    assert!(a.summary.seed_dependent);
+}
+
+#[test]
+fn exact_multiples_do_not_depend_on_the_seed() {
+    let scene = Scene::new(3.0, 6.0, 3.0, 0.6);
+    let a = pack(&scene, &Options::with_seed(1));
+    let b = pack(&scene, &Options::with_seed(2));
+    assert!(!a.summary.seed_dependent);
+    assert_eq!(csv_bytes(&a), csv_bytes(&b));
+}
+
+#[test]
+fn scaled_scenes_give_scaled_packs() {
+    let base = Scene::new(3.1, 4.3, 3.7, 0.6);
+    let reference = pack(&base, &Options::with_seed(3));
+    for factor in [1e-3, 1e3] {
+        let scaled = Scene::new(3.1 * factor, 4.3 * factor, 3.7 * factor, 0.6 * factor);
+        let p = pack(&scaled, &Options::with_seed(3));
+        assert_eq!(p.len(), reference.len(), "factor {factor}");
+        assert_eq!(p.rules, reference.rules);
+        for (a, b) in p.centers.iter().zip(&reference.centers) {
+            assert!((*a / factor - *b).length() <= 1e-12 * 5.0, "factor {factor}: {a} vs {b}");
+        }
+    }
+}
+
+#[test]
+fn max_particles_stops_exactly() {
+    let scene = Scene::new(3.0, 3.0, 10.0, 0.6);
+    for max in [1, 7, 40, 300] {
+        let p = pack(&scene, &Options { max_particles: Some(max), ..Options::default() });
+        assert_eq!(p.len(), max);
+        assert_eq!(p.summary.stop, StopReason::MaxParticles);
+    }
+}
+
+#[test]
+fn observer_sees_progress_and_can_interrupt() {
+    let scene = Scene::new(5.0, 10.0, 20.0, 0.6);
+    let mut seen = Vec::new();
+    let p = simulate_with(&scene, &Options::default(), |progress| {
+        seen.push(progress);
+        if progress.placed >= 2048 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
+    })
+    .unwrap();
+    assert_eq!(p.summary.stop, StopReason::Interrupted);
+    assert_eq!(p.len(), 2048);
+    assert!(seen.windows(2).all(|w| w[0].placed < w[1].placed || w[1].placed == p.len()));
+    assert!(seen.iter().all(|s| s.estimated_total >= s.placed));
+    check(&p).unwrap();
+}
+
+#[test]
+fn top_rules() {
+    let scene = Scene::new(2.0, 2.0, 2.0, 1.0);
+    let contained = pack(&scene, &Options::default());
+    assert!(contained.centers.iter().all(|c| c.z <= 1.5 + 1e-12));
+    let literal = pack(&scene, &Options { top: TopRule::CentreInside, ..Options::default() });
+    assert!(literal.len() > contained.len());
+    assert!(literal.centers.iter().all(|c| c.z <= 2.0 + 1e-12));
+    assert!(literal.centers.iter().any(|c| c.z > 1.5 + 1e-6));
+}
+
+#[test]
+fn thin_fractures_stack_in_zigzag_columns() {
+    // Width 1.5 d: spheres lean across the fracture, touching one side wall each.
+    let p = pack(&Scene::new(1.5, 6.0, 6.0, 1.0), &Options::with_seed(2));
+    assert!(p.centers.iter().all(|c| (c.x - 0.5).abs() < 1e-12 || (c.x - 1.0).abs() < 1e-12));
+    // Width exactly d: a single plane of spheres.
+    let p = pack(&Scene::new(1.0, 6.0, 6.0, 1.0), &Options::with_seed(2));
+    assert!(p.centers.iter().all(|c| (c.x - 0.5).abs() < 1e-15));
+}
