@@ -11,7 +11,7 @@ use crate::math::Real;
 pub enum Error {
     /// A numeric parameter is NaN, infinite, zero, negative, subnormal or
     /// otherwise outside the range its rule allows.
-    #[error("{name} {value:e} is invalid: {rule}")]
+    #[error("{name} {value:?} is invalid: {rule}")]
     InvalidParameter {
         /// The parameter's name, as the user spells it (`width`, `diameter`, ...).
         name: &'static str,
@@ -49,6 +49,12 @@ pub enum Error {
         /// Index of the sphere in the input.
         index: usize,
         /// What is wrong with it.
+        reason: String,
+    },
+    /// A size specification cannot be used (unknown grade, bad sieve table, too many classes).
+    #[error("{reason}")]
+    InvalidSize {
+        /// What is wrong, naming the value and the rule.
         reason: String,
     },
     /// A file could not be opened, read or written.

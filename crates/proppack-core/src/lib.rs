@@ -39,9 +39,11 @@ pub mod math;
 pub mod pack;
 pub mod packing;
 pub mod scene;
+pub mod sizes;
 
 pub use check::{CheckOptions, CheckReport, Violation, ViolationKind, Violations, check, inspect};
 pub use error::Error;
 pub use pack::{Packing, Rule, StopReason, Summary, Support, Supports, Wall};
 pub use packing::{Progress, simulate, simulate_with};
 pub use scene::{BottomLayer, Fracture, Options, Scene, TopRule};
+pub use sizes::{Basis, SizeClasses, Sizes};

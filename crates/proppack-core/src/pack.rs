@@ -90,8 +90,16 @@ pub enum Wall {
 }
 
 impl Wall {
+    /// Every face that can hold a sphere, in code order.
+    pub const ALL: [Wall; 5] = [Wall::Floor, Wall::XMin, Wall::XMax, Wall::YMin, Wall::YMax];
+
     /// The four side walls.
     pub const SIDES: [Wall; 4] = [Wall::XMin, Wall::XMax, Wall::YMin, Wall::YMax];
+
+    /// The wall with the given code (`wall as u8`).
+    pub fn from_code(code: u8) -> Option<Wall> {
+        Wall::ALL.get(usize::from(code)).copied()
+    }
 
     /// A short name (`"x_min"`).
     pub const fn name(self) -> &'static str {
@@ -128,7 +136,12 @@ impl Wall {
     /// The coordinate, along [`Wall::axis`], of the centre of a sphere of
     /// radius `r` touching this wall.
     pub fn center_coordinate(self, fracture: &Fracture, r: Real) -> Real {
-        if self.is_max() { fracture.size()[self.axis()] - r } else { r }
+        self.center_coordinate_in(fracture.size(), r)
+    }
+
+    /// [`Wall::center_coordinate`] for a box given by its sizes.
+    pub(crate) fn center_coordinate_in(self, size: [Real; 3], r: Real) -> Real {
+        if self.is_max() { size[self.axis()] - r } else { r }
     }
 }
 
@@ -181,14 +194,7 @@ impl Supports {
     pub fn iter(&self) -> impl Iterator<Item = Support> + '_ {
         self.0.iter().filter(|&&c| c != NO_SUPPORT).map(|&c| {
             if c >= FIRST_WALL_CODE {
-                let wall = match u32::MAX - 1 - c {
-                    0 => Wall::Floor,
-                    1 => Wall::XMin,
-                    2 => Wall::XMax,
-                    3 => Wall::YMin,
-                    _ => Wall::YMax,
-                };
-                Support::Wall(wall)
+                Support::Wall(Wall::from_code((u32::MAX - 1 - c) as u8).unwrap_or(Wall::Floor))
             } else {
                 Support::Sphere(c as usize)
             }
@@ -203,6 +209,24 @@ impl Supports {
     /// Whether no support is recorded.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// Supports from the codes of [`Supports::to_codes`]; `None` for a code
+    /// that names no sphere or wall, or a gap before a used slot.
+    pub fn from_codes(codes: [i64; 3]) -> Option<Supports> {
+        let mut items = Vec::with_capacity(3);
+        let mut ended = false;
+        for code in codes {
+            match code {
+                -1 => ended = true,
+                _ if ended => return None,
+                i if i >= 0 => {
+                    items.push(Support::Sphere(usize::try_from(i).ok().filter(|&i| i < FIRST_WALL_CODE as usize)?))
+                }
+                w => items.push(Support::Wall(Wall::from_code(u8::try_from(-2 - w).ok()?)?)),
+            }
+        }
+        Some(Supports::new(&items))
     }
 
     /// The sphere supports as `i64`, `-1` for none, `-2 - wall` for walls (for
@@ -233,6 +257,44 @@ pub enum StopReason {
     Imported,
 }
 
+impl StopReason {
+    /// Every reason.
+    pub const ALL: [StopReason; 4] =
+        [StopReason::Full, StopReason::MaxParticles, StopReason::Interrupted, StopReason::Imported];
+
+    /// A short snake_case name (as serialised).
+    pub const fn name(self) -> &'static str {
+        match self {
+            StopReason::Full => "full",
+            StopReason::MaxParticles => "max_particles",
+            StopReason::Interrupted => "interrupted",
+            StopReason::Imported => "imported",
+        }
+    }
+
+    /// The reason with the given name.
+    pub fn from_name(name: &str) -> Option<StopReason> {
+        StopReason::ALL.into_iter().find(|r| r.name() == name)
+    }
+}
+
+/// Requested and achieved amounts of one size class.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ClassSummary {
+    /// The class diameter.
+    pub diameter: Real,
+    /// Requested fraction by number.
+    pub requested_number_fraction: Real,
+    /// Requested fraction by mass.
+    pub requested_mass_fraction: Real,
+    /// Spheres of this class in the pack.
+    pub count: usize,
+    /// Achieved fraction by number.
+    pub number_fraction: Real,
+    /// Achieved fraction by mass.
+    pub mass_fraction: Real,
+}
+
 /// Summary numbers of a pack.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Summary {
@@ -253,6 +315,8 @@ pub struct Summary {
     pub seed_dependent: bool,
     /// Why the simulation stopped.
     pub stop: StopReason,
+    /// Requested and achieved fractions per size class (empty for imported packs).
+    pub classes: Vec<ClassSummary>,
 }
 
 /// A packing of spheres in a box.
@@ -322,6 +386,7 @@ impl Packing {
             seed: 0,
             seed_dependent: false,
             stop: StopReason::Imported,
+            classes: Vec::new(),
         };
         Ok(Packing {
             fracture,
@@ -347,7 +412,8 @@ impl Packing {
 
 /// Total sphere volume over box volume.
 pub(crate) fn solid_fraction(fracture: &Fracture, radii: &[Real]) -> Real {
-    let solid: Real = radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r).sum();
+    // fold from +0.0: an empty f64 sum() is -0.0.
+    let solid = radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r).fold(0.0, |a, v| a + v);
     solid / fracture.volume()
 }
 
@@ -362,6 +428,11 @@ mod tests {
         assert_eq!(s.iter().collect::<Vec<_>>(), items);
         assert_eq!(s.len(), 3);
         assert_eq!(s.to_codes(), [7, -2 - 4, -2]);
+        assert_eq!(Supports::from_codes(s.to_codes()), Some(s));
+        assert_eq!(Supports::from_codes([3, -1, -1]), Some(Supports::new(&[Support::Sphere(3)])));
+        assert_eq!(Supports::from_codes([-1, 3, -1]), None);
+        assert_eq!(Supports::from_codes([-9, -1, -1]), None);
+        assert_eq!(Supports::from_codes([-1; 3]), Some(Supports::NONE));
         assert!(Supports::NONE.is_empty());
     }
 

@@ -7,6 +7,7 @@
 
 use crate::error::{Error, positive};
 use crate::math::Real;
+use crate::sizes::{SizeClasses, Sizes};
 
 /// The box-shaped fracture `[0, width] x [0, height] x [0, length]`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -55,29 +56,38 @@ impl Default for Fracture {
 ///
 /// # Example
 /// ```
-/// let scene = proppack_core::Scene::new(5.0, 20.0, 20.0, 0.6);
+/// use proppack_core::{Scene, sizes::Sizes};
+/// let scene = Scene::new(5.0, 20.0, 20.0, 0.6);
 /// assert_eq!(scene.fracture.width, 5.0);
-/// assert_eq!(scene.diameter, 0.6);
+/// assert_eq!(scene.sizes, Sizes::Single(0.6));
+/// let graded = Scene::with_sizes(5.0, 20.0, 20.0, Sizes::Grade("20/40".into()));
+/// assert_eq!(graded.sizes.classes().unwrap().diameters.len(), 4);
 /// ```
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Scene {
     /// The box.
     pub fracture: Fracture,
-    /// The particle diameter (the paper's `R`: a diameter, not a radius).
-    pub diameter: Real,
+    /// The particle sizes (one diameter by default: the paper's `R` is a
+    /// diameter, not a radius).
+    pub sizes: Sizes,
 }
 
 impl Scene {
     /// A box `width x height x length` filled with spheres of one `diameter`.
     pub const fn new(width: Real, height: Real, length: Real, diameter: Real) -> Self {
-        Self { fracture: Fracture::new(width, height, length), diameter }
+        Self { fracture: Fracture::new(width, height, length), sizes: Sizes::Single(diameter) }
+    }
+
+    /// A box `width x height x length` filled with spheres of the given sizes.
+    pub const fn with_sizes(width: Real, height: Real, length: Real, sizes: Sizes) -> Self {
+        Self { fracture: Fracture::new(width, height, length), sizes }
     }
 }
 
 impl Default for Scene {
-    /// A 5 x 20 x 20 mm slice of a 20/40 sand pack with d = 0.6 mm (about 13,000 spheres).
+    /// A 5 x 20 x 20 mm slice of a 20/40 sand pack with d = 0.6 mm (about 10,000 spheres).
     fn default() -> Self {
-        Self { fracture: Fracture::default(), diameter: 0.6 }
+        Self::new(5.0, 20.0, 20.0, 0.6)
     }
 }
 
@@ -107,6 +117,46 @@ pub enum TopRule {
     /// The paper's literal text: centres up to the top face, z <= length
     /// (the top layer pokes out of the box by up to d/2).
     CentreInside,
+}
+
+impl TopRule {
+    /// A short snake_case name: `contained`, `centre_inside`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            TopRule::Contained => "contained",
+            TopRule::CentreInside => "centre_inside",
+        }
+    }
+
+    /// The rule with the given name.
+    pub fn from_name(name: &str) -> Option<TopRule> {
+        [TopRule::Contained, TopRule::CentreInside].into_iter().find(|r| r.name() == name)
+    }
+}
+
+impl BottomLayer {
+    /// Names of the regular layers: `monte_carlo`, `square`, `hexagonal`.
+    pub const NAMES: [&'static str; 3] = ["monte_carlo", "square", "hexagonal"];
+
+    /// A short snake_case name (`custom` for user-supplied centres).
+    pub const fn name(&self) -> &'static str {
+        match self {
+            BottomLayer::MonteCarlo => "monte_carlo",
+            BottomLayer::Square => "square",
+            BottomLayer::Hexagonal => "hexagonal",
+            BottomLayer::Custom(_) => "custom",
+        }
+    }
+
+    /// The regular layer with the given name (not `custom`).
+    pub fn from_name(name: &str) -> Option<BottomLayer> {
+        match name {
+            "monte_carlo" => Some(BottomLayer::MonteCarlo),
+            "square" => Some(BottomLayer::Square),
+            "hexagonal" => Some(BottomLayer::Hexagonal),
+            _ => None,
+        }
+    }
 }
 
 /// Default for [`Options::particle_limit`]: 50 million spheres, about 6 GB at
@@ -161,6 +211,11 @@ impl Options {
 /// tolerance of 1e-9 d.
 pub const MAX_SIDE_IN_DIAMETERS: Real = 1e6;
 
+/// Largest ratio of the largest to the smallest diameter. The neighbour grid
+/// is sized for the largest spheres, so a cell holds about ratio^3 of the
+/// smallest; beyond 50 queries would slow down by the cube of the ratio.
+pub const MAX_SIZE_RATIO: Real = 50.0;
+
 /// Solid fraction used to estimate sphere counts up front (slightly above the
 /// bulk of a sequential pack, so that the estimate errs high for the limit).
 const ESTIMATE_SOLID_FRACTION: Real = 0.62;
@@ -170,24 +225,36 @@ const ESTIMATE_SOLID_FRACTION: Real = 0.62;
 pub(crate) const PEAK_BYTES_PER_SPHERE: Real = 120.0;
 
 /// Rough number of spheres the scene will hold (for limits and progress).
-pub(crate) fn estimate_count(fracture: &Fracture, diameter: Real) -> Real {
-    let sphere = std::f64::consts::PI / 6.0 * diameter.powi(3);
+pub(crate) fn estimate_count(fracture: &Fracture, classes: &SizeClasses) -> Real {
+    let d = classes.max_diameter();
     // A wall spoils about a quarter diameter of packing next to it.
-    let shrink = |side: Real| (side - 0.25 * diameter).max(diameter);
-    ESTIMATE_SOLID_FRACTION * shrink(fracture.width) * shrink(fracture.height) * shrink(fracture.length) / sphere
+    let shrink = |side: Real| (side - 0.25 * d).max(d);
+    ESTIMATE_SOLID_FRACTION * shrink(fracture.width) * shrink(fracture.height) * shrink(fracture.length)
+        / classes.mean_volume()
 }
 
-/// Validates a scene and its options; returns the estimated sphere count.
-pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<Real, Error> {
+/// Validates a scene and its options; returns the size classes and the
+/// estimated sphere count.
+pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<(SizeClasses, Real), Error> {
     scene.fracture.validate()?;
-    let d = positive("diameter", scene.diameter)?;
+    let classes = scene.sizes.classes()?;
+    let d = classes.max_diameter();
+    let d_min = classes.min_diameter();
+    if d / d_min > MAX_SIZE_RATIO {
+        return Err(Error::InvalidSize {
+            reason: format!(
+                "size ratio {:.4} (largest {d} over smallest {d_min}) is above the limit of {MAX_SIZE_RATIO}",
+                d / d_min
+            ),
+        });
+    }
     for (name, value) in
         [("width", scene.fracture.width), ("height", scene.fracture.height), ("length", scene.fracture.length)]
     {
         if value < d {
             return Err(Error::BoxTooSmall { name, value, diameter: d });
         }
-        if value / d > MAX_SIDE_IN_DIAMETERS {
+        if value / d_min > MAX_SIDE_IN_DIAMETERS {
             return Err(Error::InvalidParameter {
                 name,
                 value,
@@ -202,10 +269,17 @@ pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<Real, Error> 
             rule: "must be at least 1 (or unset for no limit)",
         });
     }
-    let full = estimate_count(&scene.fracture, d);
+    if matches!(&options.bottom, BottomLayer::Custom(c) if c.is_empty()) {
+        return Err(Error::InvalidParameter {
+            name: "bottom",
+            value: 0.0,
+            rule: "a custom bottom layer needs at least one floor centre",
+        });
+    }
+    let full = estimate_count(&scene.fracture, &classes);
     // The neighbour grid spans the whole floor, so the floor's own size is
     // capped even when `max_particles` would stop the run early.
-    let floor = estimate_count(&Fracture::new(scene.fracture.width, scene.fracture.height, d), d);
+    let floor = estimate_count(&Fracture::new(scene.fracture.width, scene.fracture.height, d), &classes);
     let estimate = options.max_particles.map_or(full, |m| full.min(m as Real)).max(floor.min(full));
     if estimate > options.particle_limit as Real {
         return Err(Error::TooManyParticles {
@@ -214,5 +288,5 @@ pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<Real, Error> 
             limit: options.particle_limit,
         });
     }
-    Ok(full)
+    Ok((classes, full))
 }

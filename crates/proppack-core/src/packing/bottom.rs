@@ -1,78 +1,74 @@
 //! The bottom layer (paper sections 3.1, 3.2 (1) and 3.4).
 //!
-//! 1. Four corner spheres.
-//! 2. Each edge gets `n = floor(side / d)` spheres, the corners being the
-//!    first and last; the slack `side - n d` is shared out among the `n - 1`
-//!    gaps with Monte Carlo weights, cumulatively (gap_k = slack xi_k / sum xi,
-//!    each centre one diameter plus its gap after the previous one), so the
-//!    last sphere touches the far corner. Each edge draws its own weights, in
-//!    the paper's order: y = 0, x = 0, y = height, x = width.
+//! 1. Four corner spheres, in the order (0, 0), (W, 0), (0, H), (W, H); a
+//!    corner that would overlap an earlier one is left out, so a side of one
+//!    diameter up to just under two holds a single sphere across it.
+//! 2. Each edge between two corners gets as many spheres as fit (for one
+//!    size, `n = floor(side / d)` counting the corners); the slack left over
+//!    is shared out among the gaps with Monte Carlo weights, cumulatively
+//!    (`gap_k = slack xi_k / sum xi`, each centre its touching distance plus
+//!    its gap after the previous one), so the last sphere touches the far
+//!    corner. Each edge draws its own weights, in the paper's order: y = 0,
+//!    x = 0, y = height, x = width. An edge with one corner missing is a
+//!    touching row from the corner that is there.
 //! 3. Inward filling: candidates on the floor touching two floor spheres
 //!    (eq. 13), or one floor sphere and a side wall, are tried nearest to a
 //!    side wall first (eqs. 15, 27), until no sphere fits on the floor.
 //!
-//! A side of one diameter up to just under two holds a single sphere across
-//! it: the two corners of that side merge into one sphere at the low end.
+//! With several sizes, every sphere's class is drawn first (corners, each
+//! next edge sphere, each fill sphere); an edge ends at the first drawn
+//! sphere that does not fit, and the fill draws among the classes that
+//! still fit somewhere on the floor.
+
+use std::ops::ControlFlow;
 
 use rand::RngExt;
-use rand_chacha::ChaCha8Rng;
 
+use super::Engine;
 use super::candidates::{Candidate, Queue};
-use super::{Engine, grid::Grid};
+use super::grid::{Entry, Grid};
 use crate::error::Error;
 use crate::geometry::PLACEMENT_TOLERANCE;
 use crate::geometry::tangency::{sphere_two_planes, two_spheres_plane};
-use crate::math::{Point, Real, Z, point};
+use crate::math::{Point, Real, X, Y, Z, point};
 use crate::pack::{Rule, Support, Supports, Wall};
 use crate::scene::BottomLayer;
 
 /// Slack below this (in diameters) is treated as none: the edge spheres then
-/// touch, whatever the seed.
+/// touch, whatever the seed. Box sizes within it of an exact multiple of d
+/// count as the multiple.
 const NO_SLACK: Real = 1e-10;
 
-/// Number of spheres of diameter `d` that fit along `side`, allowing for a
-/// rounding error in box sizes given as exact multiples of d.
+/// Number of spheres of diameter `d` that fit along `side`.
 fn fit_count(side: Real, d: Real) -> usize {
     ((side / d + NO_SLACK).floor() as usize).max(1)
 }
 
-/// Centres along one edge of length `side`, from `r` to `side - r`, with
-/// random slack; and whether the positions depend on the random draws.
-fn edge_positions(side: Real, r: Real, rng: &mut ChaCha8Rng) -> (Vec<Real>, bool) {
-    let d = 2.0 * r;
-    let n = fit_count(side, d);
-    if n == 1 {
-        return (vec![r], false);
-    }
-    // Draws in (0, 1], so that the sum of the weights is never 0.
-    let weights: Vec<Real> = (0..n - 1).map(|_| 1.0 - rng.random::<Real>()).collect();
-    let slack = side - n as Real * d;
-    let random = slack > NO_SLACK && n >= 3;
-    let total: Real = weights.iter().sum();
-    let mut positions = Vec::with_capacity(n);
-    let mut x = r;
-    positions.push(x);
-    for w in &weights[..n - 2] {
-        let gap = if slack > NO_SLACK { slack * w / total } else { slack / (n - 1) as Real };
-        x += d + gap;
-        positions.push(x);
-    }
-    // The last sphere touches the far corner exactly.
-    positions.push(side - r);
-    (positions, random)
+/// Distance along an edge between the centres of two touching spheres of
+/// radii `a` and `b` that both rest on the floor and touch the same side
+/// wall: their centres also differ by `a - b` across the wall and in height,
+/// so `(a + b)^2 = gap^2 + 2 (a - b)^2`. For size ratios beyond 3 + 2 sqrt 2
+/// the small one tucks under the large one and the distance is 0.
+fn edge_spacing(a: Real, b: Real) -> Real {
+    ((a + b) * (a + b) - 2.0 * (a - b) * (a - b)).max(0.0).sqrt()
+}
+
+fn floor_support() -> Supports {
+    Supports::new(&[Support::Wall(Wall::Floor)])
 }
 
 impl Engine<'_> {
     /// Lays the bottom layer; returns whether it depends on the seed.
-    pub(super) fn lay_bottom(&mut self, bottom: &BottomLayer, rng: &mut ChaCha8Rng) -> Result<bool, Error> {
-        let r = self.radius;
+    pub(super) fn lay_bottom(&mut self, bottom: &BottomLayer) -> Result<bool, Error> {
+        // Regular layers are made of the largest class.
+        let r = self.classes[0].radius;
         let seed_dependent = match bottom {
-            BottomLayer::MonteCarlo => self.lay_corners_and_edges(rng),
+            BottomLayer::MonteCarlo => self.lay_corners_and_edges(),
             BottomLayer::Square => {
                 let (nx, ny) = (fit_count(self.size[0], 2.0 * r), fit_count(self.size[1], 2.0 * r));
                 let layer =
                     (0..ny).flat_map(|j| (0..nx).map(move |i| [r + 2.0 * r * i as Real, r + 2.0 * r * j as Real]));
-                self.lay_seed_layer(layer);
+                self.lay_seed_layer(layer, r);
                 false
             }
             BottomLayer::Hexagonal => {
@@ -84,11 +80,11 @@ impl Engine<'_> {
                     let n = if w - shift >= 2.0 * r { fit_count(w - shift, 2.0 * r) } else { 0 };
                     (0..n).map(move |i| [r + shift + 2.0 * r * i as Real, r + row_step * j as Real])
                 });
-                self.lay_seed_layer(layer);
+                self.lay_seed_layer(layer, r);
                 false
             }
             BottomLayer::Custom(centres) => {
-                self.lay_custom_layer(centres)?;
+                self.lay_custom_layer(centres, r)?;
                 false
             }
         };
@@ -96,65 +92,114 @@ impl Engine<'_> {
         Ok(seed_dependent)
     }
 
-    /// Corners, then the four edges with Monte Carlo slack.
-    fn lay_corners_and_edges(&mut self, rng: &mut ChaCha8Rng) -> bool {
-        let r = self.radius;
-        let (w, h) = (self.size[0], self.size[1]);
-        let (along_y0, random1) = edge_positions(w, r, rng);
-        let (along_x0, random2) = edge_positions(h, r, rng);
-        let two_rows = along_x0.len() >= 2;
-        let two_columns = along_y0.len() >= 2;
-        let (along_y1, random3) = if two_rows { edge_positions(w, r, rng) } else { (Vec::new(), false) };
-        let (along_x1, random4) = if two_columns { edge_positions(h, r, rng) } else { (Vec::new(), false) };
-        let floor = Supports::new(&[Support::Wall(Wall::Floor)]);
-        let (x_far, y_far) = (w - r, h - r);
-        let mut corners = vec![point(r, r, r)];
-        if two_columns {
-            corners.push(point(x_far, r, r));
-        }
-        if two_rows {
-            corners.push(point(r, y_far, r));
-        }
-        if two_columns && two_rows {
-            corners.push(point(x_far, y_far, r));
-        }
-        for c in corners {
-            if self.stop.is_some() {
-                break;
-            }
-            self.place(c, r, Rule::Corner, floor);
-        }
-        let inner = |v: &[Real]| v.len().saturating_sub(2);
-        let edges = [
-            along_y0.iter().skip(1).take(inner(&along_y0)).map(|&x| point(x, r, r)).collect::<Vec<_>>(),
-            along_x0.iter().skip(1).take(inner(&along_x0)).map(|&y| point(r, y, r)).collect(),
-            along_y1.iter().skip(1).take(inner(&along_y1)).map(|&x| point(x, y_far, r)).collect(),
-            along_x1.iter().skip(1).take(inner(&along_x1)).map(|&y| point(x_far, y, r)).collect(),
-        ];
-        for c in edges.into_iter().flatten() {
-            if self.stop.is_some() {
-                break;
-            }
-            self.place(c, r, Rule::Edge, floor);
-        }
-        random1 || random2 || random3 || random4
+    /// Whether a sphere `(c, r)` overlaps nothing placed so far.
+    fn fits(&self, c: Point, r: Real) -> bool {
+        self.clear_since(c, r, 0)
     }
 
-    fn lay_seed_layer(&mut self, layer: impl Iterator<Item = [Real; 2]>) {
-        let r = self.radius;
-        let floor = Supports::new(&[Support::Wall(Wall::Floor)]);
+    /// Corners, then the four edges with Monte Carlo slack.
+    fn lay_corners_and_edges(&mut self) -> bool {
+        let (w, h) = (self.size[0], self.size[1]);
+        let mut corners: [Option<usize>; 4] = [None; 4];
+        for (k, (far_x, far_y)) in [(false, false), (true, false), (false, true), (true, true)].into_iter().enumerate()
+        {
+            if self.stop.is_some() {
+                break;
+            }
+            let Some(class) = self.draw_class() else { break };
+            let r = self.classes[class].radius;
+            let c = point(if far_x { w - r } else { r }, if far_y { h - r } else { r }, r);
+            if self.fits(c, r) {
+                corners[k] = Some(self.len());
+                self.place(c, r, Rule::Corner, floor_support());
+            }
+        }
+        let edges = [(Wall::YMin, X, 0, 1), (Wall::XMin, Y, 0, 2), (Wall::YMax, X, 2, 3), (Wall::XMax, Y, 1, 3)];
+        let mut random = false;
+        for (wall, along, from, to) in edges {
+            random |= self.lay_edge(wall, along, corners[from], corners[to]);
+        }
+        random
+    }
+
+    /// The spheres along the edge of `wall` and the floor, between two
+    /// corner spheres; returns whether their positions depend on the seed.
+    fn lay_edge(&mut self, wall: Wall, along: usize, start: Option<usize>, end: Option<usize>) -> bool {
+        // Anchor at the first corner that is there; run towards the other.
+        let (anchor, terminal, dir) = match (start, end) {
+            (Some(a), b) => (a, b, 1.0),
+            (None, Some(b)) => (b, None, -1.0),
+            (None, None) => return false,
+        };
+        let side = self.size[along];
+        let anchor_radius = self.radii[anchor];
+        let anchor_at = self.centers[anchor][along];
+        // Chain of (radius, touching distance from the previous sphere).
+        let mut chain: Vec<(Real, Real)> = Vec::new();
+        let (mut last_radius, mut travelled) = (anchor_radius, 0.0);
+        loop {
+            if self.stop.is_some() || chain.len() + self.len() >= self.max_count {
+                break;
+            }
+            let Some(class) = self.draw_class() else { break };
+            let r = self.classes[class].radius;
+            let step = edge_spacing(last_radius, r);
+            let at = anchor_at + dir * (travelled + step);
+            let before_terminal = terminal.is_none_or(|t| {
+                travelled + step + edge_spacing(r, self.radii[t])
+                    <= (self.centers[t][along] - anchor_at).abs() + NO_SLACK
+            });
+            let fits = before_terminal && at >= r - NO_SLACK && at <= side - r + NO_SLACK;
+            if !fits {
+                break;
+            }
+            chain.push((r, step));
+            travelled += step;
+            last_radius = r;
+        }
+        // Share the slack before the terminal corner among all the gaps.
+        let mut gaps = vec![0.0; chain.len() + 1];
+        let mut random = false;
+        if let Some(t) = terminal {
+            let total = (self.centers[t][along] - anchor_at).abs();
+            let slack = total - travelled - edge_spacing(last_radius, self.radii[t]);
+            // Draws in (0, 1], so that the sum of the weights is never 0.
+            let weights: Vec<Real> = (0..gaps.len()).map(|_| 1.0 - self.rng.random::<Real>()).collect();
+            let sum: Real = weights.iter().sum();
+            random = slack > NO_SLACK && gaps.len() >= 2;
+            for (gap, w) in gaps.iter_mut().zip(&weights) {
+                *gap = if slack > NO_SLACK { slack * w / sum } else { slack / weights.len() as Real };
+            }
+        }
+        let mut at = anchor_at;
+        for (&(r, step), gap) in chain.iter().zip(&gaps) {
+            at += dir * (step + gap);
+            let mut c = point(0.0, 0.0, r);
+            c[along] = at;
+            c[wall.axis()] = wall.center_coordinate_in(self.size, r);
+            // With very unequal sizes the shared slack can push a large sphere
+            // into the side wall or a neighbour; such a sphere is left out
+            // (the inward fill takes its place).
+            let inside = c[along] >= r - NO_SLACK && c[along] <= side - r + NO_SLACK;
+            if self.stop.is_none() && inside && self.fits(c, r) {
+                self.place(c, r, Rule::Edge, floor_support());
+            }
+        }
+        random
+    }
+
+    fn lay_seed_layer(&mut self, layer: impl Iterator<Item = [Real; 2]>, r: Real) {
         for [x, y] in layer {
             if self.stop.is_some() {
                 break;
             }
-            self.place(point(x, y, r), r, Rule::SeedLayer, floor);
+            self.place(point(x, y, r), r, Rule::SeedLayer, floor_support());
         }
     }
 
-    /// A user-supplied floor layer (in user units; scaled here), checked for
-    /// containment and overlaps first.
-    fn lay_custom_layer(&mut self, centres: &[[Real; 2]]) -> Result<(), Error> {
-        let r = self.radius;
+    /// A user-supplied floor layer of the largest spheres (in user units;
+    /// scaled here), checked for containment and overlaps first.
+    fn lay_custom_layer(&mut self, centres: &[[Real; 2]], r: Real) -> Result<(), Error> {
         let unit_side = [self.size[0], self.size[1]];
         let mut scaled = Vec::with_capacity(centres.len());
         let mut check = Grid::new(self.size, 2.0);
@@ -180,48 +225,61 @@ impl Engine<'_> {
             let overlap = check.visit(c, 2.0 * r, |e| {
                 let limit = 2.0 * r - PLACEMENT_TOLERANCE;
                 if (e.center - c).length_squared() < limit * limit {
-                    std::ops::ControlFlow::Break(e.id)
+                    ControlFlow::Break(e.id)
                 } else {
-                    std::ops::ControlFlow::Continue(())
+                    ControlFlow::Continue(())
                 }
             });
-            if let std::ops::ControlFlow::Break(other) = overlap {
+            if let ControlFlow::Break(other) = overlap {
                 return Err(Error::InvalidSphere {
                     index,
                     reason: format!("floor centre ({x}, {y}) overlaps floor centre {other}"),
                 });
             }
-            check.insert(super::grid::Entry { center: c, radius: r, id: index as u32 });
+            check.insert(Entry { center: c, radius: r, id: index as u32 });
             scaled.push([c.x, c.y]);
         }
-        self.lay_seed_layer(scaled.into_iter());
+        self.lay_seed_layer(scaled.into_iter(), r);
         Ok(())
     }
 
     /// Inward filling of the floor, nearest to a side wall first.
     fn fill_floor(&mut self) {
-        let mut queue = Queue::default();
+        self.activate_all();
+        let mut queues: Vec<Queue> = self.classes.iter().map(|_| Queue::default()).collect();
         for s in 0..self.len() {
-            self.floor_candidates(s, &mut queue);
+            self.gather_for(s);
+            for (class, queue) in queues.iter_mut().enumerate() {
+                self.floor_candidates(s, class, queue);
+            }
         }
         while self.stop.is_none() {
-            let Some(c) = queue.pop() else { break };
-            if !self.clear_since(c.center, self.radius, c.stamp) {
+            let Some(class) = self.draw_class() else { break };
+            let r = self.classes[class].radius;
+            let Some(c) = self.best_valid(&mut queues[class], r) else {
+                self.classes[class].active = false;
                 continue;
-            }
-            self.place(c.center, self.radius, c.rule, c.supports);
+            };
+            self.place(c.center, r, c.rule, c.supports);
             if self.stop.is_none() {
-                self.floor_candidates(self.len() - 1, &mut queue);
+                let s = self.len() - 1;
+                self.gather_for(s);
+                for (class, queue) in queues.iter_mut().enumerate() {
+                    if self.classes[class].active {
+                        self.floor_candidates(s, class, queue);
+                    }
+                }
             }
         }
     }
 
-    /// Floor positions touching floor sphere `s` and an older floor sphere or a side wall.
-    fn floor_candidates(&mut self, s: usize, queue: &mut Queue) {
-        let r = self.radius;
+    /// Floor positions for a sphere of `class` touching floor sphere `s` and
+    /// an older floor sphere or a side wall (neighbours from [`Engine::gather_for`]).
+    fn floor_candidates(&mut self, s: usize, class: usize, queue: &mut Queue) {
+        let r = self.classes[class].radius;
         let (ps, rs) = (self.centers[s], self.radii[s]);
         let rho_s = rs + r;
-        self.gather(s as u32, ps, rs, r);
+        self.select_neighbours(rs, r);
         let stamp = self.len() as u32;
         let walls = self.side_walls(r);
         let mut push = |engine: &Self, c: Point, support: Support| {
@@ -232,7 +290,8 @@ impl Engine<'_> {
             }
         };
         for e in &self.neighbours {
-            if e.id as usize >= s {
+            // Floor spheres touch the floor: their centre height is their radius.
+            if e.id as usize >= s || ps.z + e.rel.z - e.radius > PLACEMENT_TOLERANCE {
                 continue;
             }
             if let Some(roots) = two_spheres_plane(ps, rho_s, ps + e.rel, e.radius + r, Z, r) {
@@ -254,32 +313,21 @@ impl Engine<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
 
     #[test]
-    fn edges_touch_both_corners_and_share_the_slack() {
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let (xs, random) = edge_positions(10.7, 0.5, &mut rng);
-        assert_eq!(xs.len(), 10);
-        assert!(random);
-        assert_eq!(xs[0], 0.5);
-        assert_eq!(xs[9], 10.2);
-        for pair in xs.windows(2) {
-            assert!(pair[1] - pair[0] >= 1.0 - 1e-12, "gap {pair:?}");
-        }
-        let total_gap: Real = xs.windows(2).map(|p| p[1] - p[0] - 1.0).sum();
-        assert!((total_gap - 0.7).abs() < 1e-12);
+    fn fit_counts_allow_rounding_of_exact_multiples() {
+        assert_eq!(fit_count(10.7, 1.0), 10);
+        assert_eq!(fit_count(3.0 * 0.6, 0.6), 3);
+        assert_eq!(fit_count(1.9, 1.0), 1);
+        assert_eq!(fit_count(2.0 - 1e-12, 1.0), 2);
     }
 
     #[test]
-    fn exact_multiples_have_no_randomness() {
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let (xs, random) = edge_positions(5.0, 0.5, &mut rng);
-        assert!(!random);
-        assert_eq!(xs, vec![0.5, 1.5, 2.5, 3.5, 4.5]);
-        let (two, random) = edge_positions(2.5, 0.5, &mut rng);
-        assert!(!random, "a single gap takes all the slack whatever the draw");
-        assert_eq!(two, vec![0.5, 2.0]);
-        assert_eq!(edge_positions(1.9, 0.5, &mut rng).0, vec![0.5]);
+    fn edge_spacing_of_equal_and_unequal_spheres() {
+        assert_eq!(edge_spacing(0.5, 0.5), 1.0);
+        // (a + b)^2 = s^2 + 2 (a - b)^2 for a = 0.5, b = 0.25.
+        let s = edge_spacing(0.5, 0.25);
+        assert!((s * s + 2.0 * 0.0625 - 0.5625).abs() < 1e-15);
+        assert_eq!(edge_spacing(0.5, 0.05), 0.0);
     }
 }

@@ -80,39 +80,54 @@ impl Engine<'_> {
 
     /// Places spheres at the lowest valid candidate until none fits.
     pub(super) fn deposit(&mut self) {
-        let mut queue = Queue::default();
+        self.activate_all();
+        let mut queues: Vec<Queue> = self.classes.iter().map(|_| Queue::default()).collect();
         for s in 0..self.len() {
-            self.upper_candidates(s, &mut queue);
+            self.candidates_around(s, &mut queues);
         }
         while self.stop.is_none() {
-            let Some(c) = queue.pop() else {
+            let Some(class) = self.draw_class() else {
                 self.stop = Some(StopReason::Full);
                 break;
             };
-            if !self.clear_since(c.center, self.radius, c.stamp) {
+            let r = self.classes[class].radius;
+            let Some(c) = self.best_valid(&mut queues[class], r) else {
+                self.classes[class].active = false;
                 continue;
-            }
-            self.place(c.center, self.radius, c.rule, c.supports);
+            };
+            self.place(c.center, r, c.rule, c.supports);
             if self.stop.is_none() {
-                self.upper_candidates(self.len() - 1, &mut queue);
+                self.candidates_around(self.len() - 1, &mut queues);
             }
         }
     }
 
-    /// Queues every valid resting position that touches sphere `s` and only
-    /// older spheres and walls.
-    fn upper_candidates(&mut self, s: usize, queue: &mut Queue) {
-        let r = self.radius;
+    /// Queues, for every active class, the candidates that sphere `s` makes.
+    fn candidates_around(&mut self, s: usize, queues: &mut [Queue]) {
+        self.gather_for(s);
+        for (class, queue) in queues.iter_mut().enumerate() {
+            if self.classes[class].active {
+                self.upper_candidates(s, class, queue);
+            }
+        }
+    }
+
+    /// Queues every valid resting position of a sphere of `class` that
+    /// touches sphere `s` and only older spheres and walls (neighbours from
+    /// [`Engine::gather_for`]).
+    fn upper_candidates(&mut self, s: usize, class: usize, queue: &mut Queue) {
+        let r = self.classes[class].radius;
         let (ps, rs) = (self.centers[s], self.radii[s]);
         let rho_s = rs + r;
-        self.gather(s as u32, ps, rs, r);
+        let top = self.top_for(r);
+        self.select_neighbours(rs, r);
         self.drop_hidden_neighbours(rho_s, r);
         let stamp = self.len() as u32;
         let own = Support::Sphere(s);
         // `c` is relative to `ps` throughout.
         let mut push = |engine: &Self, c: Vector, rule: Rule, supports: &[Support]| {
             let center = ps + c;
-            if center.z <= engine.top + PLACEMENT_TOLERANCE
+            if center.z <= top + PLACEMENT_TOLERANCE
                 && engine.inside_sideways(center, r)
                 && engine.clear_of_neighbours(c, r)
             {

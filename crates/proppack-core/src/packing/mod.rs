@@ -1,9 +1,17 @@
 //! The simulation: the paper's bottom layer, then the upper layers, each
 //! sphere at the lowest valid position.
 //!
-//! Internally every length is divided by the particle diameter, so the
-//! tolerances are plain numbers and a scene scaled by any factor gives the
-//! same pack scaled by that factor (up to the rounding of the division).
+//! Internally every length is divided by the largest particle diameter, so
+//! the tolerances are plain numbers and a scene scaled by any factor gives
+//! the same pack scaled by that factor (up to the rounding of the division).
+//!
+//! Several sizes: the class of each next sphere is drawn from the number
+//! fractions (with the seeded stream); the sphere goes to the best valid
+//! position for its own radius, taken from that class's own candidate
+//! queue. A class with no valid position left is exhausted for the phase
+//! (bottom layer, then upper layers) and the draw goes on among the others;
+//! the phase ends when every class is exhausted. One size is the one-class
+//! case of the same code.
 
 mod bottom;
 mod candidates;
@@ -13,14 +21,15 @@ pub(crate) mod grid;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::Error;
 use crate::geometry::PLACEMENT_TOLERANCE;
 use crate::math::{Point, Real};
-use crate::pack::{Packing, Rule, StopReason, Summary, Supports, Wall, solid_fraction};
+use crate::pack::{ClassSummary, Packing, Rule, StopReason, Summary, Supports, Wall, solid_fraction};
 use crate::scene::{self, Options, Scene, TopRule};
+use crate::sizes::{SizeClasses, mass_fractions_from_number};
 use grid::{Entry, Grid};
 
 /// How far a simulation has come, for progress bars and interruption.
@@ -65,36 +74,39 @@ pub fn simulate_with(
     mut observer: impl FnMut(Progress) -> ControlFlow<()>,
 ) -> Result<Packing, Error> {
     let start = Instant::now();
-    let estimate = scene::validate(scene, options)?;
-    let unit = scene.diameter;
+    let (sizes, estimate) = scene::validate(scene, options)?;
+    let unit = sizes.max_diameter();
     let size = scene.fracture.size().map(|s| s / unit);
-    let radius = 0.5;
-    let top = match options.top {
-        TopRule::Contained => size[2] - radius,
-        TopRule::CentreInside => size[2],
-    };
+    let classes = sizes
+        .diameters
+        .iter()
+        .zip(&sizes.number_fractions)
+        .map(|(&d, &weight)| Class { radius: 0.5 * d / unit, weight, active: true })
+        .collect();
     let max_count = options.max_particles.unwrap_or(usize::MAX);
     let mut engine = Engine {
         unit,
         size,
-        radius,
-        top,
+        classes,
+        top: options.top,
         max_count,
         estimated_total: (estimate.ceil() as usize).min(max_count),
         centers: Vec::with_capacity(reserve(estimate, max_count)),
         radii: Vec::with_capacity(reserve(estimate, max_count)),
         rules: Vec::with_capacity(reserve(estimate, max_count)),
         supports: Vec::with_capacity(reserve(estimate, max_count)),
-        // Cells of two diameters: a neighbour query (reach up to 2 d) visits 27 cells.
+        // Cells of two (largest) diameters: a neighbour query, whose reach is
+        // at most 2 d, visits 27 cells.
         grid: Grid::new(size, 2.0),
         stop: None,
         observer: &mut observer,
+        rng: ChaCha8Rng::seed_from_u64(options.seed),
+        gathered: Vec::new(),
         neighbours: Vec::new(),
         caps: Vec::new(),
         containers: Vec::new(),
     };
-    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let seed_dependent = engine.lay_bottom(&options.bottom, &mut rng)?;
+    let seed_dependent = engine.lay_bottom(&options.bottom)? || engine.classes.len() > 1;
     let bottom_count = engine.len();
     if engine.stop.is_none() {
         engine.deposit();
@@ -114,13 +126,58 @@ pub fn simulate_with(
         seed: options.seed,
         seed_dependent,
         stop,
+        classes: class_summaries(&sizes, &radii),
     };
     Ok(Packing { fracture, centers, radii, rules: engine.rules, supports: engine.supports, top: options.top, summary })
+}
+
+/// Requested and achieved fractions of each class (classes are told apart
+/// by radius: every sphere has exactly its class's radius).
+fn class_summaries(sizes: &SizeClasses, radii: &[Real]) -> Vec<ClassSummary> {
+    let mut counts = vec![0usize; sizes.diameters.len()];
+    for &r in radii {
+        let d = 2.0 * r;
+        let class = sizes
+            .diameters
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - d).abs().total_cmp(&(b.1 - d).abs()))
+            .map_or(0, |(i, _)| i);
+        counts[class] += 1;
+    }
+    let total = radii.len().max(1) as Real;
+    let numbers: Vec<Real> = counts.iter().map(|&c| c as Real / total).collect();
+    let masses =
+        if radii.is_empty() { vec![0.0; counts.len()] } else { mass_fractions_from_number(&sizes.diameters, &numbers) };
+    sizes
+        .diameters
+        .iter()
+        .enumerate()
+        .map(|(i, &diameter)| ClassSummary {
+            diameter,
+            requested_number_fraction: sizes.number_fractions[i],
+            requested_mass_fraction: sizes.mass_fractions[i],
+            count: counts[i],
+            number_fraction: numbers[i],
+            mass_fraction: masses[i],
+        })
+        .collect()
 }
 
 /// Capacity to reserve: the estimate with a margin, so vectors rarely double.
 fn reserve(estimate: Real, max_count: usize) -> usize {
     ((estimate * 1.05) as usize + 64).min(max_count)
+}
+
+/// A size class as the packer sees it.
+#[derive(Debug, Clone, Copy)]
+struct Class {
+    /// Radius in units of the largest diameter.
+    radius: Real,
+    /// Number fraction: the probability of drawing this class.
+    weight: Real,
+    /// Whether a sphere of this class may still fit (in the current phase).
+    active: bool,
 }
 
 /// A side wall as the packer sees it, for the current sphere radius.
@@ -145,15 +202,14 @@ struct Near {
     id: u32,
 }
 
-/// The state of one simulation, in units of the particle diameter.
+/// The state of one simulation, in units of the largest particle diameter.
 struct Engine<'o> {
-    /// The caller's length of one internal unit (the particle diameter).
+    /// The caller's length of one internal unit (the largest diameter).
     unit: Real,
     size: [Real; 3],
-    /// Radius of the spheres being placed.
-    radius: Real,
-    /// Highest allowed centre z.
-    top: Real,
+    /// The size classes, largest first.
+    classes: Vec<Class>,
+    top: TopRule,
     max_count: usize,
     estimated_total: usize,
     centers: Vec<Point>,
@@ -163,7 +219,11 @@ struct Engine<'o> {
     grid: Grid,
     stop: Option<StopReason>,
     observer: &'o mut dyn FnMut(Progress) -> ControlFlow<()>,
-    /// Scratch buffer for neighbour lists.
+    /// The one random stream: edge slack and class draws.
+    rng: ChaCha8Rng,
+    /// Scratch buffer: the neighbours of the newest sphere for any class.
+    gathered: Vec<Near>,
+    /// Scratch buffer: the neighbours that matter for one class.
     neighbours: Vec<Near>,
     /// Scratch buffer for the neighbours' caps (axis, cos, sin).
     caps: Vec<(Point, Real, Real)>,
@@ -171,9 +231,50 @@ struct Engine<'o> {
     containers: Vec<(Point, Real, Real)>,
 }
 
+/// Radius of the largest spheres, in internal units.
+const MAX_RADIUS: Real = 0.5;
+
 impl Engine<'_> {
     fn len(&self) -> usize {
         self.centers.len()
+    }
+
+    /// Highest allowed centre z of a sphere of radius `r`.
+    fn top_for(&self, r: Real) -> Real {
+        match self.top {
+            TopRule::Contained => self.size[2] - r,
+            TopRule::CentreInside => self.size[2],
+        }
+    }
+
+    /// Makes every class drawable again (at the start of a phase).
+    fn activate_all(&mut self) {
+        for class in &mut self.classes {
+            class.active = true;
+        }
+    }
+
+    /// Draws the class of the next sphere among the active ones, by number
+    /// fraction; `None` when no class is active. A single active class is
+    /// taken without a draw, so a one-size scene uses the random stream for
+    /// the edge slack alone.
+    fn draw_class(&mut self) -> Option<usize> {
+        let mut active = self.classes.iter().enumerate().filter(|(_, c)| c.active);
+        let first = active.next()?.0;
+        if active.next().is_none() {
+            return Some(first);
+        }
+        let total: Real = self.classes.iter().filter(|c| c.active).map(|c| c.weight).sum();
+        let mut u = self.rng.random::<Real>() * total;
+        let mut last = first;
+        for (i, c) in self.classes.iter().enumerate().filter(|(_, c)| c.active) {
+            if u < c.weight {
+                return Some(i);
+            }
+            u -= c.weight;
+            last = i;
+        }
+        Some(last)
     }
 
     /// Adds a sphere; records why the simulation must stop, if it must.
@@ -199,7 +300,7 @@ impl Engine<'_> {
     fn side_walls(&self, r: Real) -> [Plane; 4] {
         Wall::SIDES.map(|wall| {
             let axis = wall.axis();
-            let value = if wall.is_max() { self.size[axis] - r } else { r };
+            let value = wall.center_coordinate_in(self.size, r);
             Plane { wall, axis, value, normal: wall.inward_normal() }
         })
     }
@@ -211,25 +312,47 @@ impl Engine<'_> {
         c.x >= r - t && c.x <= self.size[0] - r + t && c.y >= r - t && c.y <= self.size[1] - r + t && c.z >= r - t
     }
 
-    /// Fills `self.neighbours` with every sphere (other than `id`) that a new
-    /// sphere of radius `r` could touch together with the sphere `(p, rp)`,
-    /// as seen from `p`. These are also all the spheres that could overlap
-    /// such a new sphere.
-    fn gather(&mut self, id: u32, p: Point, rp: Real, r: Real) {
-        let max_radius = 0.5;
-        let reach = rp + 2.0 * r + max_radius;
-        let mut neighbours = std::mem::take(&mut self.neighbours);
-        neighbours.clear();
+    /// Fills `self.gathered` with every sphere that a new sphere of any
+    /// active class could touch together with sphere `s`, as seen from `s`.
+    /// These are also all the spheres that could overlap such a new sphere.
+    fn gather_for(&mut self, s: usize) {
+        let (p, rp) = (self.centers[s], self.radii[s]);
+        let r = self.classes.iter().filter(|c| c.active).map(|c| c.radius).fold(0.0, Real::max);
+        let reach = rp + 2.0 * r + MAX_RADIUS;
+        let id = s as u32;
+        let mut gathered = std::mem::take(&mut self.gathered);
+        gathered.clear();
         let _ = self.grid.visit::<()>(p, reach, |e| {
             let limit = rp + e.radius + 2.0 * r;
             let rel = e.center - p;
             let rr = rel.length_squared();
             if e.id != id && rr < limit * limit {
-                neighbours.push(Near { rel, rr, radius: e.radius, id: e.id });
+                gathered.push(Near { rel, rr, radius: e.radius, id: e.id });
             }
             ControlFlow::Continue(())
         });
-        self.neighbours = neighbours;
+        self.gathered = gathered;
+    }
+
+    /// Fills `self.neighbours` with the gathered spheres that matter for a
+    /// new sphere of radius `r` next to the gathered-around sphere (radius `rp`).
+    fn select_neighbours(&mut self, rp: Real, r: Real) {
+        self.neighbours.clear();
+        self.neighbours.extend(self.gathered.iter().filter(|e| {
+            let limit = rp + e.radius + 2.0 * r;
+            e.rr < limit * limit
+        }));
+    }
+
+    /// Pops candidates until one is still free of every sphere placed since
+    /// it was made; `None` when the queue runs dry.
+    fn best_valid(&self, queue: &mut candidates::Queue, r: Real) -> Option<candidates::Candidate> {
+        while let Some(c) = queue.pop() {
+            if self.clear_since(c.center, r, c.stamp) {
+                return Some(c);
+            }
+        }
+        None
     }
 
     /// Whether a sphere of radius `r` at `c` (relative to the centre the
@@ -243,9 +366,8 @@ impl Engine<'_> {
 
     /// Whether a sphere `(c, r)` overlaps no sphere placed at or after index `since`.
     fn clear_since(&self, c: Point, r: Real, since: u32) -> bool {
-        let max_radius = 0.5;
         self.grid
-            .visit_since(c, r + max_radius, since, |e| {
+            .visit_since(c, r + MAX_RADIUS, since, |e| {
                 let limit = r + e.radius - PLACEMENT_TOLERANCE;
                 if (e.center - c).length_squared() < limit * limit {
                     ControlFlow::Break(())

@@ -32,7 +32,7 @@ fn every_numeric_parameter_rejects_bad_values() {
     assert!(message.contains("width") && message.contains("NaN"), "{message}");
     let message = err(Scene::new(5.0, 5.0, 5.0, -0.6), Options::default()).to_string();
     assert!(
-        message.contains("diameter") && message.contains("-6e-1") && message.contains("greater than 0"),
+        message.contains("diameter") && message.contains("-0.6") && message.contains("greater than 0"),
         "{message}"
     );
 }
