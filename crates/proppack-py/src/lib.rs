@@ -1,1 +1,160 @@
-//! Python bindings (to be written).
+//! `proppack._proppack`: the Rust half of the Python package.
+//!
+//! It only converts arguments, calls `proppack_core` and hands back numpy
+//! arrays; the user-facing API is the pure-Python package `proppack`
+//! (`python/proppack/`).
+//!
+//! Design: the Python `Packing` is a plain Python class holding numpy arrays
+//! (the state dict of `packing::to_state`), and this module exposes plain
+//! functions taking and returning arrays. That keeps one copy of the data
+//! (numpy's), makes pickling the default pickling of a few arrays (so packs
+//! travel to worker processes and across versions of this module), lets
+//! users build packs from their own arrays, and leaves nothing here that
+//! could get out of sync with the arrays. The price is that `check` and
+//! friends rebuild a core pack from the arrays: one O(n) copy, small next to
+//! the work they do.
+//!
+//! Every entry point runs in `errors::guard`, so a Rust panic becomes
+//! `ProppackError`, never an abort; long work runs with the GIL released.
+
+mod convert;
+mod errors;
+mod options;
+mod packing;
+mod simulation;
+
+use proppack_core::scene::DEFAULT_PARTICLE_LIMIT;
+use proppack_core::{BottomLayer, CheckOptions, Options, Rule, Scene, Sizes, Wall};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::errors::{from_violations, guard};
+use crate::options::SimulateArgs;
+
+/// Builds a packing; the state dict of a `Packing` (see `proppack.simulate`).
+#[pyfunction]
+#[pyo3(signature = (*, width, height, length, diameter, seed, max_particles, bottom, top, particle_limit, progress))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    width: &Bound<'py, PyAny>,
+    height: &Bound<'py, PyAny>,
+    length: &Bound<'py, PyAny>,
+    diameter: &Bound<'py, PyAny>,
+    seed: &Bound<'py, PyAny>,
+    max_particles: Option<&Bound<'py, PyAny>>,
+    bottom: &Bound<'py, PyAny>,
+    top: &Bound<'py, PyAny>,
+    particle_limit: &Bound<'py, PyAny>,
+    progress: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guard(py, || {
+        let args = SimulateArgs { width, height, length, diameter, seed, max_particles, bottom, top, particle_limit };
+        let (scene, options) = args.convert()?;
+        let pack = simulation::run(py, &scene, &options, progress.map(Bound::unbind).as_ref())?;
+        packing::to_state(py, pack)
+    })
+}
+
+/// The state dict of a `Packing` built from arrays (see `Packing.from_arrays`).
+#[pyfunction]
+#[pyo3(signature = (centers, radii, r#box))]
+fn from_arrays<'py>(
+    py: Python<'py>,
+    centers: &Bound<'py, PyAny>,
+    radii: &Bound<'py, PyAny>,
+    r#box: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guard(py, || packing::to_state(py, packing::from_arrays(py, centers, radii, r#box)?))
+}
+
+/// Checks a `Packing`; raises `CheckError` with the checker's summary.
+#[pyfunction]
+fn check(py: Python<'_>, pack: &Bound<'_, PyAny>) -> PyResult<()> {
+    guard(py, || {
+        let pack = packing::from_python(pack)?;
+        py.detach(|| proppack_core::check(&pack)).map_err(|v| from_violations(py, &v))
+    })
+}
+
+/// The checker's report on a `Packing`, as a dict.
+#[pyfunction]
+#[pyo3(signature = (pack, *, overlap_tolerance=None, contact_tolerance=None, max_listed=None))]
+fn inspect<'py>(
+    py: Python<'py>,
+    pack: &Bound<'py, PyAny>,
+    overlap_tolerance: Option<&Bound<'py, PyAny>>,
+    contact_tolerance: Option<&Bound<'py, PyAny>>,
+    max_listed: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guard(py, || {
+        let mut options = CheckOptions::default();
+        if let Some(t) = overlap_tolerance {
+            options.overlap_tolerance = convert::real("overlap_tolerance", t)?;
+        }
+        if let Some(t) = contact_tolerance {
+            options.contact_tolerance = convert::real("contact_tolerance", t)?;
+        }
+        if let Some(m) = max_listed {
+            options.max_listed = convert::count("max_listed", m, 0, "must be a non-negative integer")?;
+        }
+        let pack = packing::from_python(pack)?;
+        let report = py.detach(|| proppack_core::inspect(&pack, &options));
+        packing::report(py, &report)
+    })
+}
+
+/// The core's defaults, under the names of `simulate`'s arguments (the
+/// Python signature spells them out; a test keeps the two equal).
+#[pyfunction]
+fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    guard(py, || {
+        let scene = Scene::default();
+        let options = Options::default();
+        let out = PyDict::new(py);
+        out.set_item("width", scene.fracture.width)?;
+        out.set_item("height", scene.fracture.height)?;
+        out.set_item("length", scene.fracture.length)?;
+        if let Sizes::Single(diameter) = scene.sizes {
+            out.set_item("diameter", diameter)?;
+        }
+        out.set_item("seed", options.seed)?;
+        out.set_item("max_particles", options.max_particles)?;
+        let bottom = match options.bottom {
+            BottomLayer::Square => "square",
+            BottomLayer::Hexagonal => "hexagonal",
+            _ => "monte_carlo",
+        };
+        out.set_item("bottom", bottom)?;
+        out.set_item("top", convert::top_name(options.top))?;
+        out.set_item("particle_limit", options.particle_limit)?;
+        Ok(out)
+    })
+}
+
+/// Panics inside Rust, to test that the panic becomes `ProppackError`.
+#[pyfunction]
+fn _panic_for_tests(py: Python<'_>) -> PyResult<()> {
+    guard(py, || panic!("deliberate panic for tests"))
+}
+
+/// The Rust half of proppack (see the `proppack` package for the API).
+#[pymodule]
+fn _proppack(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    errors::register(m)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(from_arrays, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(inspect, m)?)?;
+    m.add_function(wrap_pyfunction!(defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("RULE_NAMES", PyTuple::new(py, Rule::ALL.map(Rule::name))?)?;
+    m.add("WALL_NAMES", PyTuple::new(py, packing::WALLS.map(Wall::name))?)?;
+    m.add("BOTTOM_NAMES", PyTuple::new(py, options::BOTTOM_NAMES)?)?;
+    m.add("TOP_NAMES", PyTuple::new(py, convert::TOP_NAMES)?)?;
+    m.add("PROGRESS_INTERVAL", proppack_core::packing::PROGRESS_INTERVAL)?;
+    m.add("DEFAULT_PARTICLE_LIMIT", DEFAULT_PARTICLE_LIMIT)?;
+    Ok(())
+}

@@ -1,0 +1,139 @@
+//! The Python exception hierarchy, and the one place core errors and Rust
+//! panics become Python exceptions.
+//!
+//! ```text
+//! ProppackError(Exception)
+//! ├── InvalidInputError(ProppackError, ValueError)   bad parameters, arrays or files' contents
+//! └── CheckError(ProppackError)                      a pack breaks an invariant
+//! ```
+//!
+//! OS errors (a file that cannot be opened) become `ProppackError`, and so
+//! does a Rust panic: it is caught at every entry point by [`guard`], so
+//! none reaches Python as an abort or as pyo3's `PanicException` (a
+//! `BaseException` that `except Exception` would not catch).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use proppack_core::{Error, Violations};
+use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
+
+static PROPPACK_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static INVALID_INPUT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static CHECK_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// Creates an exception class `proppack.<name>` with the given bases.
+///
+/// Built with `type(name, bases, namespace)` because `InvalidInputError` has
+/// two bases, which pyo3's `create_exception!` cannot express; the other two
+/// are built the same way so all three look alike.
+fn new_exception<'py>(py: Python<'py>, name: &str, bases: &Bound<'py, PyTuple>, doc: &str) -> PyResult<Py<PyType>> {
+    let namespace = PyDict::new(py);
+    namespace.set_item("__module__", "proppack")?;
+    namespace.set_item("__doc__", doc)?;
+    let class = py.get_type::<PyType>().call1((name, bases, namespace))?;
+    Ok(class.cast_into::<PyType>()?.unbind())
+}
+
+/// `proppack.ProppackError`: the base of every proppack exception.
+pub fn proppack_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    PROPPACK_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [py.get_type::<PyException>()])?;
+            new_exception(
+                py,
+                "ProppackError",
+                &bases,
+                "Base class of every error raised by proppack.\n\n\
+                 Raised as is for OS errors and for internal errors (a bug in proppack).",
+            )
+        })
+        .map(|class| class.bind(py))
+}
+
+/// `proppack.InvalidInputError`: bad input, also a `ValueError`.
+pub fn invalid_input_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    INVALID_INPUT_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [proppack_error(py)?.clone(), py.get_type::<PyValueError>()])?;
+            new_exception(
+                py,
+                "InvalidInputError",
+                &bases,
+                "A parameter, an array or a file's contents is invalid.\n\n\
+                 Also a ``ValueError``. The message names the parameter, the value and the rule.",
+            )
+        })
+        .map(|class| class.bind(py))
+}
+
+/// `proppack.CheckError`: a pack breaks an invariant of the checker.
+pub fn check_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    CHECK_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [proppack_error(py)?.clone()])?;
+            new_exception(
+                py,
+                "CheckError",
+                &bases,
+                "A pack has overlapping, outside, suspended or wrongly supported spheres.\n\n\
+                 The message is the checker's summary, with the worst violation.",
+            )
+        })
+        .map(|class| class.bind(py))
+}
+
+/// Raises an exception of class `class` (from the getters above) with `message`.
+fn raise(class: PyResult<&Bound<'_, PyType>>, message: String) -> PyErr {
+    match class {
+        Ok(class) => PyErr::from_type(class.clone(), message),
+        Err(err) => err,
+    }
+}
+
+/// An `InvalidInputError` with `message`.
+pub fn invalid_input(py: Python<'_>, message: impl Into<String>) -> PyErr {
+    raise(invalid_input_error(py), message.into())
+}
+
+/// The Python exception for a core error.
+pub fn from_core(py: Python<'_>, error: &Error) -> PyErr {
+    match error {
+        Error::File { .. } => raise(proppack_error(py), error.to_string()),
+        // Every other variant is bad input; the enum is non-exhaustive and
+        // new variants (size distributions, ...) are expected to be too.
+        _ => invalid_input(py, error.to_string()),
+    }
+}
+
+/// The Python exception for a failed check.
+pub fn from_violations(py: Python<'_>, violations: &Violations) -> PyErr {
+    raise(check_error(py), violations.to_string())
+}
+
+/// Runs an entry point, turning a Rust panic into `ProppackError`.
+///
+/// Every `#[pyfunction]` of this crate runs its body through this. Whatever
+/// state a panic left behind is dropped with the closure's captures, so
+/// asserting unwind safety is sound.
+pub fn guard<T>(py: Python<'_>, body: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("unknown panic payload");
+        Err(raise(proppack_error(py), format!("internal error in proppack (please report it): {what}")))
+    })
+}
+
+/// Adds the exception classes to the module.
+pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = module.py();
+    module.add("ProppackError", proppack_error(py)?)?;
+    module.add("InvalidInputError", invalid_input_error(py)?)?;
+    module.add("CheckError", check_error(py)?)?;
+    Ok(())
+}

@@ -1,0 +1,197 @@
+//! A core [`Packing`] to and from the state of the Python `Packing`.
+//!
+//! The state is a dict of numpy arrays and plain values (see
+//! [`to_state`]); the pure-Python class in `proppack/_packing.py` holds it.
+//! Functions that need a core pack (check, and later analysis and file
+//! output) rebuild one from the Python object with [`from_python`].
+
+use numpy::IntoPyArray;
+use numpy::ndarray::{Array1, Array2};
+use proppack_core::math::{Point, point};
+use proppack_core::{CheckReport, Packing, Rule, StopReason, Support, Supports, ViolationKind, Wall};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::convert::{self, top_name};
+use crate::errors::{from_core, invalid_input};
+
+/// The walls, indexed by their code (`wall as u8`).
+pub const WALLS: [Wall; 5] = [Wall::Floor, Wall::XMin, Wall::XMax, Wall::YMin, Wall::YMax];
+const _: () = {
+    let mut i = 0;
+    while i < WALLS.len() {
+        assert!(WALLS[i] as usize == i, "WALLS is indexed by wall code");
+        i += 1;
+    }
+};
+
+/// How a simulation stopped, as Python spells it.
+pub const fn stop_name(stop: StopReason) -> &'static str {
+    match stop {
+        StopReason::Full => "full",
+        StopReason::MaxParticles => "max_particles",
+        StopReason::Interrupted => "interrupted",
+        StopReason::Imported => "imported",
+    }
+}
+
+/// The state of a Python `Packing`: `box`, `centers`, `radii`, `rules`,
+/// `supports`, `top` and `summary`. Arrays are moved into numpy, not copied.
+pub fn to_state(py: Python<'_>, pack: Packing) -> PyResult<Bound<'_, PyDict>> {
+    let n = pack.len();
+    let f = pack.fracture;
+    let centers: Vec<f64> = pack.centers.iter().flat_map(Point::to_array).collect();
+    let supports: Vec<i64> = pack.supports.iter().flat_map(Supports::to_codes).collect();
+    let rules: Vec<u8> = pack.rules.iter().map(|&rule| rule as u8).collect();
+    let shape_error = |e: numpy::ndarray::ShapeError| invalid_input(py, e.to_string());
+
+    let summary = PyDict::new(py);
+    let s = &pack.summary;
+    summary.set_item("count", s.count)?;
+    summary.set_item("bottom_count", s.bottom_count)?;
+    summary.set_item("solid_fraction", s.solid_fraction)?;
+    summary.set_item("elapsed_seconds", s.elapsed_seconds)?;
+    summary.set_item("seed", s.seed)?;
+    summary.set_item("seed_dependent", s.seed_dependent)?;
+    summary.set_item("stop", stop_name(s.stop))?;
+
+    let state = PyDict::new(py);
+    state.set_item("box", (f.width, f.height, f.length))?;
+    state.set_item("centers", Array2::from_shape_vec((n, 3), centers).map_err(shape_error)?.into_pyarray(py))?;
+    state.set_item("radii", Array1::from_vec(pack.radii).into_pyarray(py))?;
+    state.set_item("rules", Array1::from_vec(rules).into_pyarray(py))?;
+    state.set_item("supports", Array2::from_shape_vec((n, 3), supports).map_err(shape_error)?.into_pyarray(py))?;
+    state.set_item("top", top_name(pack.top))?;
+    state.set_item("summary", summary)?;
+    Ok(state)
+}
+
+/// A core pack from arrays made elsewhere (every sphere `Rule::Imported`).
+pub fn from_arrays(
+    py: Python<'_>,
+    centers: &Bound<'_, PyAny>,
+    radii: &Bound<'_, PyAny>,
+    fracture: &Bound<'_, PyAny>,
+) -> PyResult<Packing> {
+    let fracture = convert::fracture(fracture)?;
+    let centers: Vec<_> = convert::rows::<3>("centers", centers)?.into_iter().map(|[x, y, z]| point(x, y, z)).collect();
+    let radii = convert::values("radii", radii)?;
+    Packing::from_arrays(fracture, centers, radii).map_err(|e| from_core(py, &e))
+}
+
+/// The core pack of a Python `Packing` (anything with its attributes),
+/// validated by the core, with its recorded rules, supports and top rule.
+pub fn from_python(pack: &Bound<'_, PyAny>) -> PyResult<Packing> {
+    let py = pack.py();
+    let mut core = from_arrays(py, &pack.getattr("centers")?, &pack.getattr("radii")?, &pack.getattr("box")?)?;
+    let n = core.len();
+    core.top = convert::top_rule(&pack.getattr("top")?)?;
+
+    let (codes, shape) = convert::integers("rules", &pack.getattr("rules")?)?;
+    if shape != [n] {
+        return Err(invalid_input(py, format!("rules has shape {}, expected ({n},)", convert::shape_text(&shape))));
+    }
+    core.rules = codes
+        .iter()
+        .enumerate()
+        .map(|(i, &code)| {
+            u8::try_from(code).ok().and_then(Rule::from_code).ok_or_else(|| {
+                invalid_input(
+                    py,
+                    format!("rules[{i}] {code} is invalid: must be a rule code from 0 to {}", Rule::ALL.len() - 1),
+                )
+            })
+        })
+        .collect::<PyResult<_>>()?;
+
+    let (codes, shape) = convert::integers("supports", &pack.getattr("supports")?)?;
+    if shape != [n, 3] {
+        return Err(invalid_input(
+            py,
+            format!("supports has shape {}, expected ({n}, 3)", convert::shape_text(&shape)),
+        ));
+    }
+    core.supports = codes
+        .chunks_exact(3)
+        .enumerate()
+        .map(|(i, row)| {
+            supports(row, n).map_err(|code| invalid_input(py, format!("supports[{i}] has an invalid code {code}")))
+        })
+        .collect::<PyResult<_>>()?;
+    Ok(core)
+}
+
+/// Decodes one row of support codes (see `Supports::to_codes`); the bad
+/// code on failure.
+fn supports(row: &[i64], n: usize) -> Result<Supports, i64> {
+    let mut items = Vec::with_capacity(3);
+    for &code in row {
+        match code {
+            -1 => {}
+            0.. => items.push(Support::Sphere(usize::try_from(code).ok().filter(|&j| j < n).ok_or(code)?)),
+            _ => {
+                let wall = usize::try_from(-2 - code).ok().and_then(|w| WALLS.get(w)).ok_or(code)?;
+                items.push(Support::Wall(*wall));
+            }
+        }
+    }
+    Ok(Supports::new(&items))
+}
+
+/// A checker report as a dict (the violations as a list of dicts).
+pub fn report<'py>(py: Python<'py>, report: &CheckReport) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("valid", report.is_valid())?;
+    out.set_item("spheres", report.spheres)?;
+    out.set_item("overlaps", report.overlaps)?;
+    out.set_item("outside", report.outside)?;
+    out.set_item("suspended", report.suspended)?;
+    out.set_item("bad_supports", report.bad_supports)?;
+    out.set_item("not_finite", report.not_finite)?;
+    out.set_item("max_overlap", report.max_overlap)?;
+    out.set_item("max_outside", report.max_outside)?;
+    out.set_item("max_support_residual", report.max_support_residual)?;
+    let violations = PyList::empty(py);
+    for v in &report.violations {
+        let item = PyDict::new(py);
+        item.set_item("sphere", v.sphere)?;
+        let kind = match v.kind {
+            ViolationKind::Overlap { other } => {
+                item.set_item("other", other)?;
+                "overlap"
+            }
+            ViolationKind::OutsideBox { wall } => {
+                item.set_item("face", wall.map_or("top", Wall::name))?;
+                "outside_box"
+            }
+            ViolationKind::Suspended => "suspended",
+            ViolationKind::BadSupport => "bad_support",
+            ViolationKind::NotFinite => "not_finite",
+        };
+        item.set_item("kind", kind)?;
+        item.set_item("amount", v.amount)?;
+        item.set_item("message", v.to_string())?;
+        violations.append(item)?;
+    }
+    out.set_item("violations", violations)?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn support_codes_round_trip() {
+        let s = Supports::new(&[Support::Sphere(3), Support::Wall(Wall::YMin), Support::Wall(Wall::Floor)]);
+        assert_eq!(supports(&s.to_codes(), 4), Ok(s));
+        assert_eq!(supports(&[-1, -1, -1], 0), Ok(Supports::NONE));
+        for wall in WALLS {
+            let s = Supports::new(&[Support::Wall(wall)]);
+            assert_eq!(supports(&s.to_codes(), 0), Ok(s));
+        }
+        // A sphere index beyond the pack, and a code below the last wall.
+        assert_eq!(supports(&[4, -1, -1], 4), Err(4));
+        assert_eq!(supports(&[-7, -1, -1], 4), Err(-7));
+    }
+}

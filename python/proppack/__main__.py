@@ -1,0 +1,68 @@
+"""``python -m proppack``: pack the default scene (or the one given) and print the summary."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import List, Optional
+
+from . import CheckError, ProppackError, __version__, simulate
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """Run the demo; returns the exit status (0 ok, 1 check failed, 2 bad input)."""
+    parser = argparse.ArgumentParser(
+        prog="python -m proppack",
+        description="Pack spheres into a box-shaped fracture and print the summary "
+        "(default: a 5 x 20 x 20 mm slice of a 20/40 sand pack, d = 0.6 mm).",
+    )
+    parser.add_argument("--width", type=float, default=5.0, help="box width along x (default 5.0)")
+    parser.add_argument("--height", type=float, default=20.0, help="box height along y (default 20.0)")
+    parser.add_argument("--length", type=float, default=20.0, help="box length along z (default 20.0)")
+    parser.add_argument("--diameter", type=float, default=0.6, help="particle diameter (default 0.6)")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("--max-particles", type=int, default=None, help="stop after this many spheres")
+    parser.add_argument("--bottom", default="monte_carlo", choices=["monte_carlo", "square", "hexagonal"])
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--no-check", action="store_true", help="skip the invariant check")
+    args = parser.parse_args(argv)
+
+    try:
+        pack = simulate(
+            args.width,
+            args.height,
+            args.length,
+            args.diameter,
+            seed=args.seed,
+            max_particles=args.max_particles,
+            bottom=args.bottom,
+            progress=not args.quiet and sys.stderr.isatty(),
+        )
+    except ProppackError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+    s = pack.summary
+    w, h, l = pack.box
+    rate = s["count"] / s["elapsed_seconds"] if s["elapsed_seconds"] > 0 else float("inf")
+    print(f"proppack {__version__}: box {w:g} x {h:g} x {l:g}, diameter {args.diameter:g}, seed {pack.seed}")
+    print(f"spheres         {s['count']:,} ({s['bottom_count']:,} in the bottom layer), stop: {s['stop']}")
+    print(f"solid fraction  {pack.solid_fraction:.4f}")
+    print(f"time            {s['elapsed_seconds']:.3f} s ({rate:,.0f} spheres/s)")
+    counts = ", ".join(f"{name} {count:,}" for name, count in pack.rule_counts().items() if count)
+    print(f"rules           {counts}")
+    if not args.no_check:
+        try:
+            pack.check()
+        except CheckError as err:
+            print(f"check           FAILED: {err}")
+            return 1
+        print("check           ok (no overlap, inside the box, every sphere held)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,279 @@
+"""The :class:`Packing` result type: numpy arrays and a summary."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar, Dict, Optional, Tuple
+
+import numpy as np
+
+from . import _proppack
+
+__all__ = ["Packing", "RULE_NAMES", "WALL_NAMES"]
+
+#: Name of each placement rule, indexed by the codes of :attr:`Packing.rules`.
+RULE_NAMES: Tuple[str, ...] = _proppack.RULE_NAMES
+
+#: Name of each box face that can hold a sphere; :attr:`Packing.supports`
+#: codes face ``k`` as ``-2 - k``.
+WALL_NAMES: Tuple[str, ...] = _proppack.WALL_NAMES
+
+_ARRAYS = ("centers", "radii", "rules", "supports")
+_STATE_VERSION = 1
+
+
+class Packing:
+    """A packing of spheres in the box ``[0, W] x [0, H] x [0, L]``.
+
+    Build one with :func:`proppack.simulate` or :meth:`Packing.from_arrays`.
+    The arrays are parallel (sphere ``i`` has ``centers[i]``, ``radii[i]``,
+    ``rules[i]`` and ``supports[i]``) and read-only, so that they always agree
+    with the summary; copy them (``pack.centers.copy()``) to edit, and build a
+    new pack with :meth:`from_arrays` to check the result.
+
+    Packings pickle (arrays and summary only), so they can be sent to other
+    processes or saved.
+
+    Attributes
+    ----------
+    centers : numpy.ndarray
+        ``(n, 3)`` float64 sphere centres ``(x, y, z)``: x across the fracture
+        width, y along its height, z along its length (the deposition
+        direction, from the floor ``z = 0``).
+    radii : numpy.ndarray
+        ``(n,)`` float64 sphere radii.
+    rules : numpy.ndarray
+        ``(n,)`` uint8 code of the rule that placed each sphere; names in
+        :attr:`rule_names` (``proppack.RULE_NAMES``), e.g. ``"corner"``,
+        ``"three_spheres"``, ``"imported"`` for packs built from arrays.
+    supports : numpy.ndarray
+        ``(n, 3)`` int64: what each sphere rests on. A code ``j >= 0`` is
+        sphere ``j``, ``-1`` is no support (unused slot), and ``-2 - k`` is
+        the box face ``wall_names[k]`` (``-2`` the floor, ``-3`` x_min,
+        ``-4`` x_max, ``-5`` y_min, ``-6`` y_max). All ``-1`` for imported
+        packs.
+    box : tuple of float
+        The box sizes ``(width, height, length)``.
+    top : str
+        ``"contained"`` (spheres lie wholly below the top face) or
+        ``"centre_inside"`` (only their centres do).
+    summary : dict
+        ``count``, ``bottom_count``, ``solid_fraction``, ``elapsed_seconds``,
+        ``seed``, ``seed_dependent``, ``stop`` (``"full"``, ``"max_particles"``
+        or ``"imported"``).
+    """
+
+    __slots__ = ("_box", "_centers", "_radii", "_rules", "_supports", "_top", "_summary")
+
+    #: Name of each placement rule, indexed by the codes of :attr:`rules`.
+    rule_names: ClassVar[Tuple[str, ...]] = RULE_NAMES
+    #: Name of each box face, indexed by ``-2 - code`` of :attr:`supports`.
+    wall_names: ClassVar[Tuple[str, ...]] = WALL_NAMES
+
+    _box: Tuple[float, float, float]
+    _centers: np.ndarray
+    _radii: np.ndarray
+    _rules: np.ndarray
+    _supports: np.ndarray
+    _top: str
+    _summary: Dict[str, Any]
+
+    def __init__(self) -> None:
+        raise TypeError("build a Packing with proppack.simulate(...) or Packing.from_arrays(centers, radii, box)")
+
+    @classmethod
+    def _from_state(cls, state: Dict[str, Any]) -> "Packing":
+        pack = object.__new__(cls)
+        pack.__setstate__(state)
+        return pack
+
+    @classmethod
+    def from_arrays(cls, centers: Any, radii: Any, box: Any) -> "Packing":
+        """A pack of spheres made elsewhere, to check or analyse.
+
+        Parameters
+        ----------
+        centers : array_like
+            ``(n, 3)`` sphere centres (converted to float64 and copied).
+        radii : array_like
+            ``(n,)`` sphere radii.
+        box : sequence of 3 floats
+            ``(width, height, length)`` of the box ``[0, W] x [0, H] x [0, L]``.
+
+        Returns
+        -------
+        Packing
+            Every sphere has the rule ``"imported"`` and no recorded supports;
+            :meth:`check` finds the supports from the contacts itself.
+
+        Raises
+        ------
+        InvalidInputError
+            Arrays of the wrong shape or length, a non-finite centre, a radius
+            that is not a positive finite number, or an invalid box.
+
+        Examples
+        --------
+        >>> import proppack
+        >>> pack = proppack.Packing.from_arrays([[0.5, 0.5, 0.5]], [0.5], (1.0, 1.0, 1.0))
+        >>> pack.n
+        1
+        >>> pack.check()
+        """
+        return cls._from_state(_proppack.from_arrays(centers, radii, box))
+
+    # Pickling: the state is plain arrays and values, versioned so that later
+    # releases can read packs pickled by this one.
+    def __getstate__(self) -> Dict[str, Any]:
+        return {
+            "version": _STATE_VERSION,
+            "box": self._box,
+            "centers": self._centers,
+            "radii": self._radii,
+            "rules": self._rules,
+            "supports": self._supports,
+            "top": self._top,
+            "summary": dict(self._summary),
+        }
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        version = state.get("version", _STATE_VERSION)
+        if version > _STATE_VERSION:
+            raise _proppack.InvalidInputError(
+                f"pickled Packing has state version {version}, newer than this proppack understands ({_STATE_VERSION})"
+            )
+        arrays = {}
+        for name, dtype in zip(_ARRAYS, (np.float64, np.float64, np.uint8, np.int64)):
+            # No copy: the arrays come fresh from Rust or from unpickling (or
+            # are the read-only arrays of another pack, for copy.copy).
+            array = np.asarray(state[name], dtype=dtype)
+            array.flags.writeable = False
+            arrays[name] = array
+        self._centers = arrays["centers"]
+        self._radii = arrays["radii"]
+        self._rules = arrays["rules"]
+        self._supports = arrays["supports"]
+        self._box = tuple(float(side) for side in state["box"])  # type: ignore[assignment]
+        self._top = str(state["top"])
+        self._summary = dict(state["summary"])
+
+    @property
+    def centers(self) -> np.ndarray:
+        """``(n, 3)`` float64 sphere centres (read-only)."""
+        return self._centers
+
+    @property
+    def radii(self) -> np.ndarray:
+        """``(n,)`` float64 sphere radii (read-only)."""
+        return self._radii
+
+    @property
+    def rules(self) -> np.ndarray:
+        """``(n,)`` uint8 placement rule codes; names in :attr:`rule_names`."""
+        return self._rules
+
+    @property
+    def supports(self) -> np.ndarray:
+        """``(n, 3)`` int64 support codes: sphere ``j >= 0``, ``-1`` none, ``-2 - k`` face ``wall_names[k]``."""
+        return self._supports
+
+    @property
+    def box(self) -> Tuple[float, float, float]:
+        """The box sizes ``(width, height, length)``."""
+        return self._box
+
+    @property
+    def top(self) -> str:
+        """``"contained"`` or ``"centre_inside"``: how far the top spheres may reach."""
+        return self._top
+
+    @property
+    def summary(self) -> Dict[str, Any]:
+        """Summary numbers (a copy): count, bottom_count, solid_fraction, elapsed_seconds, seed, seed_dependent, stop."""
+        return dict(self._summary)
+
+    @property
+    def n(self) -> int:
+        """Number of spheres."""
+        return int(self._radii.shape[0])
+
+    def __len__(self) -> int:
+        return self.n
+
+    @property
+    def solid_fraction(self) -> float:
+        """Total sphere volume divided by the box volume."""
+        # + 0.0 turns the -0.0 of an empty pack into 0.0.
+        return float(self._summary["solid_fraction"]) + 0.0
+
+    @property
+    def seed(self) -> int:
+        """The seed the pack was built with (0 for imported packs)."""
+        return int(self._summary["seed"])
+
+    @property
+    def stop(self) -> str:
+        """Why the simulation stopped: ``"full"``, ``"max_particles"`` or ``"imported"``."""
+        return str(self._summary["stop"])
+
+    def rule_counts(self) -> Dict[str, int]:
+        """Number of spheres placed by each rule, by rule name (zeros included)."""
+        counts = np.bincount(self._rules, minlength=len(RULE_NAMES))
+        return {name: int(count) for name, count in zip(RULE_NAMES, counts)}
+
+    def check(self) -> None:
+        """Check the invariants: no overlap, inside the box, every sphere held.
+
+        A sphere is held when non-negative frictionless contact forces from its
+        contacts (spheres, side walls, floor) can carry its weight; for packs
+        built by proppack the recorded supports are checked too.
+
+        Raises
+        ------
+        CheckError
+            With the checker's summary and the worst violation.
+        """
+        _proppack.check(self)
+
+    def inspect(
+        self,
+        *,
+        overlap_tolerance: Optional[float] = None,
+        contact_tolerance: Optional[float] = None,
+        max_listed: Optional[int] = None,
+    ) -> Dict[str, Any]:
+        """Measure every invariant without raising.
+
+        Parameters
+        ----------
+        overlap_tolerance : float, optional
+            Largest accepted overlap (and distance outside the box), as a
+            fraction of the largest diameter (default 1e-9 scale; see the core).
+        contact_tolerance : float, optional
+            Surfaces closer than this fraction of the largest diameter touch.
+        max_listed : int, optional
+            List at most this many violations (default 20; all are counted).
+
+        Returns
+        -------
+        dict
+            ``valid``, ``spheres``, counts ``overlaps``, ``outside``,
+            ``suspended``, ``bad_supports``, ``not_finite``; worst amounts
+            ``max_overlap``, ``max_outside``, ``max_support_residual`` (fractions
+            of the largest diameter); and ``violations``, a list of dicts with
+            ``sphere``, ``kind``, ``amount``, ``message`` (and ``other`` for an
+            overlap, ``face`` for a sphere outside the box), worst first.
+        """
+        return _proppack.inspect(
+            self,
+            overlap_tolerance=overlap_tolerance,
+            contact_tolerance=contact_tolerance,
+            max_listed=max_listed,
+        )
+
+    def __repr__(self) -> str:
+        w, h, l = self._box
+        return (
+            f"Packing(n={self.n}, box=({w:g}, {h:g}, {l:g}), solid_fraction={self.solid_fraction:.4f}, "
+            f"seed={self.seed}, stop={self.stop!r})"
+        )
+

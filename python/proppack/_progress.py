@@ -1,0 +1,66 @@
+"""Progress bars for ``simulate(progress=True)``: tqdm when installed, else a plain one."""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any, Callable, Optional, TextIO
+
+ProgressCallback = Callable[[int, int], Any]
+
+
+class _PlainBar:
+    """A one-line bar on stderr, redrawn at most ten times a second."""
+
+    def __init__(self, stream: Optional[TextIO] = None) -> None:
+        self._stream = stream if stream is not None else sys.stderr
+        self._start = time.monotonic()
+        self._last_draw = -1.0
+        self._drawn = False
+
+    def __call__(self, placed: int, total: int) -> None:
+        now = time.monotonic()
+        if now - self._last_draw < 0.1 and placed < total:
+            return
+        self._last_draw = now
+        elapsed = max(now - self._start, 1e-9)
+        fraction = min(placed / total, 1.0) if total > 0 else 1.0
+        filled = int(round(30 * fraction))
+        bar = "#" * filled + "-" * (30 - filled)
+        self._stream.write(
+            f"\rproppack [{bar}] {placed:,}/~{total:,} spheres {100 * fraction:3.0f}% {placed / elapsed:,.0f}/s"
+        )
+        self._stream.flush()
+        self._drawn = True
+
+    def close(self) -> None:
+        if self._drawn:
+            self._stream.write("\n")
+            self._stream.flush()
+
+
+class _TqdmBar:
+    """Adapts a tqdm bar to the ``(placed, estimated_total)`` callback."""
+
+    def __init__(self, tqdm: Any) -> None:
+        self._bar = tqdm(total=0, unit=" spheres", unit_scale=True, desc="proppack", leave=True)
+        self._placed = 0
+
+    def __call__(self, placed: int, total: int) -> None:
+        if total != self._bar.total:
+            self._bar.total = total
+            self._bar.refresh()
+        self._bar.update(placed - self._placed)
+        self._placed = placed
+
+    def close(self) -> None:
+        self._bar.close()
+
+
+def make_bar() -> Any:
+    """A progress callback with a ``close()`` method: tqdm if installed, else plain."""
+    try:
+        from tqdm.auto import tqdm  # type: ignore[import-untyped,import-not-found,unused-ignore]
+    except ImportError:
+        return _PlainBar()
+    return _TqdmBar(tqdm)

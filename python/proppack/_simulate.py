@@ -1,0 +1,126 @@
+"""``proppack.simulate``: the keyword front of the core's simulation."""
+
+from __future__ import annotations
+
+import secrets
+from typing import Any, Callable, Optional, Union
+
+from . import _proppack
+from ._packing import Packing
+from ._progress import make_bar
+
+__all__ = ["simulate"]
+
+# Core defaults, written out so that signatures and help() show them; a test
+# checks them against `_proppack.defaults()`.
+DEFAULT_PARTICLE_LIMIT = 50_000_000
+
+
+def simulate(
+    width: float = 5.0,
+    height: float = 20.0,
+    length: float = 20.0,
+    diameter: float = 0.6,
+    *,
+    seed: Optional[int] = 0,
+    max_particles: Optional[int] = None,
+    bottom: Any = "monte_carlo",
+    top: str = "contained",
+    particle_limit: int = DEFAULT_PARTICLE_LIMIT,
+    progress: Union[bool, Callable[[int, int], Any], None] = False,
+) -> Packing:
+    """Pack spheres of one diameter into a box by sequential deposition.
+
+    The box is ``[0, width] x [0, height] x [0, length]`` (one length unit of
+    your choice, e.g. mm): x across the fracture width, y along its height,
+    z along its length, the direction in which spheres are deposited from the
+    floor ``z = 0``. The bottom layer is laid first, then every next sphere
+    goes to the lowest position where it rests on three spheres, two spheres
+    and a wall, or one sphere and two walls, overlapping nothing.
+
+    The GIL is released while the core runs, so other Python threads go on.
+    Ctrl-C stops a run well within half a second and raises
+    ``KeyboardInterrupt`` (when ``simulate`` runs in the main thread, where
+    Python handles signals).
+
+    Parameters
+    ----------
+    width, height, length : float
+        Box sizes; each at least ``diameter`` and at most 1e6 diameters.
+    diameter : float
+        Particle diameter (a diameter, not a radius).
+    seed : int or None, optional
+        Seed of the random stream (the slack along the bottom edges), an
+        integer in ``[0, 2**64)``. ``None`` draws a fresh seed from the OS;
+        it is recorded in ``pack.seed`` so the pack can be rebuilt.
+    max_particles : int, optional
+        Stop after this many spheres (bottom layer included).
+    bottom : {"monte_carlo", "square", "hexagonal"} or array_like, optional
+        The bottom layer: the paper's random rule (corners, Monte Carlo edges,
+        inward filling), a square or hexagonal lattice of spacing
+        ``diameter``, or a ``(k, 2)`` array of floor centres ``(x, y)``.
+    top : {"contained", "centre_inside"}, optional
+        Whether spheres lie wholly below the top face ``z = length`` or only
+        their centres do (the paper's literal rule).
+    particle_limit : int, optional
+        Refuse scenes estimated to hold more spheres than this, before
+        allocating anything (about 120 bytes per sphere at the peak).
+    progress : bool or callable, optional
+        ``True`` shows a progress bar on stderr (tqdm if installed, else a
+        plain one). A callable is called as ``progress(placed,
+        estimated_total)`` about every thousand spheres and at the end; an
+        exception it raises stops the run and propagates.
+
+    Returns
+    -------
+    Packing
+        The spheres as numpy arrays, with a summary.
+
+    Raises
+    ------
+    InvalidInputError
+        A parameter out of range (NaN, negative, a box smaller than a
+        particle, too many spheres, ...); also a ``ValueError``. The message
+        names the parameter, the value and the rule.
+    TypeError
+        A parameter of the wrong type (a string or ``None`` for a number).
+    KeyboardInterrupt
+        The run was interrupted (Ctrl-C).
+
+    Examples
+    --------
+    >>> import proppack
+    >>> pack = proppack.simulate(3.0, 3.0, 3.0, 0.6, seed=1)
+    >>> pack.centers.shape == (pack.n, 3)
+    True
+    >>> pack.check()
+    """
+    if seed is None:
+        seed = secrets.randbits(64)
+    bar = None
+    if progress is True:
+        bar = make_bar()
+        callback: Optional[Callable[[int, int], Any]] = bar
+    elif progress is False or progress is None:
+        callback = None
+    elif callable(progress):
+        callback = progress
+    else:
+        raise TypeError(f"progress must be a bool or a callable, not {type(progress).__name__}")
+    try:
+        state = _proppack.simulate(
+            width=width,
+            height=height,
+            length=length,
+            diameter=diameter,
+            seed=seed,
+            max_particles=max_particles,
+            bottom=bottom,
+            top=top,
+            particle_limit=particle_limit,
+            progress=callback,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    return Packing._from_state(state)

@@ -1,0 +1,15 @@
+"""The examples in the docstrings run and give what they show."""
+
+import doctest
+
+import pytest
+
+import proppack
+from proppack import _packing, _simulate
+
+
+@pytest.mark.parametrize("module", [proppack, _simulate, _packing], ids=lambda m: m.__name__)
+def test_docstring_examples(module):
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0
+    assert result.failed == 0
