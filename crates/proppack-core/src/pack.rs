@@ -217,14 +217,16 @@ impl Supports {
         let mut items = Vec::with_capacity(3);
         let mut ended = false;
         for code in codes {
-            match code {
-                -1 => ended = true,
-                _ if ended => return None,
-                i if i >= 0 => {
-                    items.push(Support::Sphere(usize::try_from(i).ok().filter(|&i| i < FIRST_WALL_CODE as usize)?))
+            let item = match code {
+                -1 => {
+                    ended = true;
+                    continue;
                 }
-                w => items.push(Support::Wall(Wall::from_code(u8::try_from(-2 - w).ok()?)?)),
-            }
+                _ if ended => return None,
+                i if i >= 0 => Support::Sphere(usize::try_from(i).ok().filter(|&i| i < FIRST_WALL_CODE as usize)?),
+                w => Support::Wall(Wall::from_code(u8::try_from(-2 - w).ok()?)?),
+            };
+            items.push(item);
         }
         Some(Supports::new(&items))
     }

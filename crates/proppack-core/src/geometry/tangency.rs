@@ -78,25 +78,57 @@ pub fn three_spheres(p: [Point; 3], rho: [Real; 3]) -> Option<[Point; 2]> {
 /// centres relative to it, `aa = |a|^2`, `bb = |b|^2`, and
 /// `pa = (|a|^2 + rho0^2 - rho_a^2) / 2`, `pb` likewise (the right-hand sides
 /// of the linear equations `x . a = pa`, `x . b = pb` that the tangency
-/// conditions reduce to). The caller computes these once per neighbour. One
-/// division and one square root; returns the root relative to the first sphere.
-///
-/// With `n = a x b` and `f = pa (b x n) + pb (n x a)`, the foot of the roots
-/// is `f / |n|^2` and the roots are `(f +- n sqrt(rho0^2 |n|^2 - |f|^2 / |n|^2)) / |n|^2`.
+/// conditions reduce to). Returns the root relative to the first sphere.
+/// [`TripleFrame`] splits the work for solving one triple for several radii.
 #[inline]
 pub fn three_spheres_upper(rho0: Real, a: Vector, aa: Real, pa: Real, b: Vector, bb: Real, pb: Real) -> Option<Vector> {
-    let n = a.cross(b);
-    let nn = n.dot(n);
-    // (Written to reject NaN too.)
-    if nn.is_nan() || nn <= COLLINEAR_EPS * aa * bb {
-        return None;
+    TripleFrame::new(a, aa, b, bb)?.upper(rho0, pa, pb)
+}
+
+/// The part of [`three_spheres_upper`] that depends only on the three
+/// centres, so that the roots for several sphere sizes share it.
+///
+/// With `n = a x b` and `f = pa (b x n) + pb (n x a)`, the foot of the roots
+/// is `f / |n|^2` and the roots are `(f +- n sqrt(rho0^2 |n|^2 - |f|^2 / |n|^2)) / |n|^2`:
+/// one division and one square root per size.
+#[derive(Debug, Clone, Copy)]
+pub struct TripleFrame {
+    /// `b x n`.
+    bn: Vector,
+    /// `n x a`.
+    na: Vector,
+    /// `n`, oriented upwards.
+    up: Vector,
+    /// `|n|^2`.
+    nn: Real,
+    /// `1 / |n|^2`.
+    inv: Real,
+}
+
+impl TripleFrame {
+    /// The frame of centres `0`, `a`, `b` (with `aa = |a|^2`, `bb = |b|^2`);
+    /// `None` when they are collinear or coincident.
+    #[inline]
+    pub fn new(a: Vector, aa: Real, b: Vector, bb: Real) -> Option<TripleFrame> {
+        let n = a.cross(b);
+        let nn = n.dot(n);
+        // (Written to reject NaN too.)
+        if nn.is_nan() || nn <= COLLINEAR_EPS * aa * bb {
+            return None;
+        }
+        let up = if n.z >= 0.0 { n } else { -n };
+        Some(TripleFrame { bn: b.cross(n), na: n.cross(a), up, nn, inv: 1.0 / nn })
     }
-    let f = b.cross(n) * pa + n.cross(a) * pb;
-    let inv = 1.0 / nn;
-    let scale = rho0 * rho0 * nn;
-    let t = touch_sqrt(scale - f.dot(f) * inv, scale)?;
-    let up = if n.z >= 0.0 { n } else { -n };
-    Some((f + up * t) * inv)
+
+    /// The upper root for distances `rho0` (to the origin sphere) and the
+    /// powers `pa`, `pb` of [`three_spheres_upper`].
+    #[inline]
+    pub fn upper(&self, rho0: Real, pa: Real, pb: Real) -> Option<Vector> {
+        let f = self.bn * pa + self.na * pb;
+        let scale = rho0 * rho0 * self.nn;
+        let t = touch_sqrt(scale - f.dot(f) * self.inv, scale)?;
+        Some((f + self.up * t) * self.inv)
+    }
 }
 
 /// The two axes other than `axis`, in increasing order.

@@ -5,7 +5,7 @@
 //!
 //! | rule | touches | solver |
 //! | --- | --- | --- |
-//! | [`Rule::ThreeSpheres`] | three spheres (eq. 20), upper root | [`three_spheres_upper`] |
+//! | [`Rule::ThreeSpheres`] | three spheres (eq. 20), upper root | [`TripleFrame`] |
 //! | [`Rule::TwoSpheresWall`] | two spheres + a side wall (eqs. 17, 21-23) | [`two_spheres_plane`] |
 //! | [`Rule::SphereTwoWalls`] | one sphere + two side walls (eqs. 18, 19, 24, 25) | [`sphere_two_planes`] |
 //! | [`Rule::SphereWall`] | one sphere + a side wall, above it (eq. 16) | [`sphere_two_planes`] |
@@ -27,8 +27,8 @@ use super::Engine;
 use super::candidates::{Candidate, Queue};
 use crate::geometry::PLACEMENT_TOLERANCE;
 use crate::geometry::support::{held_by_three, held_by_three_unnormalised, held_by_two};
-use crate::geometry::tangency::{sphere_two_planes, three_spheres_upper, two_spheres_plane};
-use crate::math::{Point, Vector, X, Y};
+use crate::geometry::tangency::{TripleFrame, sphere_two_planes, two_spheres_plane};
+use crate::math::{Point, Real, Vector, X, Y};
 use crate::pack::{Rule, StopReason, Support, Supports};
 
 /// Containers smaller than this (cosine of the cap's angular radius: 0.75 is
@@ -45,37 +45,51 @@ const MIN_COS: f64 = 0.6;
 const CONTAINMENT_MARGIN: f64 = 1e-8;
 
 impl Engine<'_> {
-    /// Drops the neighbours that cannot take part in any valid candidate of
-    /// the current sphere `s`.
+    /// Sets bit `class` on the gathered neighbours that matter for a new
+    /// sphere of that class next to the centre sphere (radius `rs`): close
+    /// enough to be touched together with it, and not hidden.
     ///
-    /// Every candidate made for `s` lies on the sphere `S` of radius `rho_s`
-    /// around it. A neighbour `k` forbids the cap of `S` within `rho_k` of
-    /// its centre: axis `u_k` (its direction) and angular radius `theta_k`,
-    /// `cos theta_k = power_k / (|rel_k| rho_s)`. A candidate touching
-    /// neighbour `a` lies on the rim of `a`'s cap; if that whole cap lies
-    /// inside the cap of another neighbour `k` (angle between the axes
-    /// `phi <= theta_k - theta_a`, i.e. `u_a . u_k >= cos(theta_k - theta_a)`),
-    /// every such candidate overlaps `k`, so `a` generates nothing valid and,
-    /// since its cap adds nothing to `k`'s, it is not needed for the overlap
-    /// test either. This is exact (it never changes the pack), and in a dense
-    /// pack it removes the ~40 % of neighbours buried behind closer ones.
-    fn drop_hidden_neighbours(&mut self, rho_s: f64, r: f64) {
+    /// Hidden neighbours: every candidate made for the centre sphere lies on
+    /// the sphere `S` of radius `rho_s` around it. A neighbour `k` forbids the
+    /// cap of `S` within `rho_k` of its centre: axis `u_k` (its direction)
+    /// and angular radius `theta_k`, `cos theta_k = power_k / (|rel_k| rho_s)`.
+    /// A candidate touching neighbour `a` lies on the rim of `a`'s cap; if
+    /// that whole cap lies inside the cap of another neighbour `k` (angle
+    /// between the axes `phi <= theta_k - theta_a`, i.e.
+    /// `u_a . u_k >= cos(theta_k - theta_a)`), every such candidate overlaps
+    /// `k`, so `a` generates nothing valid and, since its cap adds nothing to
+    /// `k`'s, it is not needed for the overlap test either. This is exact (it
+    /// never changes the pack), and in a dense pack it removes the ~40 % of
+    /// neighbours buried behind closer ones.
+    fn mark_class(&mut self, class: usize, rs: Real) {
+        let r = self.classes[class].radius;
+        let rho_s = rs + r;
+        let bit = 1u16 << class;
         let caps = &mut self.caps;
         caps.clear();
-        caps.extend(self.neighbours.iter().map(|n| {
-            let len = n.rr.sqrt();
+        caps.extend(self.gathered.iter().map(|n| {
             let rho = n.radius + r;
+            let limit = rs + rho + r;
+            if n.rr >= limit * limit {
+                // Out of reach for this class: an empty cap.
+                return (Vector::ZERO, 2.0, 0.0);
+            }
+            let len = n.rr.sqrt();
             let cos = (0.5 * (n.rr + rho_s * rho_s - rho * rho) / (len * rho_s)).clamp(-1.0, 1.0);
             (n.rel / len, cos, (1.0 - cos * cos).sqrt())
         }));
         let containers = &mut self.containers;
         containers.clear();
         containers.extend(caps.iter().copied().filter(|&(_, cos, _)| cos <= MIN_CONTAINER_COS));
-        let mut caps = caps.iter();
-        self.neighbours.retain(|_| {
-            let Some(&(ua, ca, sa)) = caps.next() else { return true };
-            !containers.iter().any(|&(uk, ck, sk)| ck < ca && ua.dot(uk) >= ck * ca + sk * sa + CONTAINMENT_MARGIN)
-        });
+        for (n, &(ua, ca, sa)) in self.gathered.iter_mut().zip(caps.iter()) {
+            let hidden = ca > 1.0
+                || containers
+                    .iter()
+                    .any(|&(uk, ck, sk)| ck < ca && ua.dot(uk) >= ck * ca + sk * sa + CONTAINMENT_MARGIN);
+            if !hidden {
+                n.mask |= bit;
+            }
+        }
     }
 
     /// Places spheres at the lowest valid candidate until none fits.
@@ -102,68 +116,89 @@ impl Engine<'_> {
         }
     }
 
-    /// Queues, for every active class, the candidates that sphere `s` makes.
+    /// Queues, for every active class, the valid resting positions that touch
+    /// sphere `s` and only older spheres and walls.
     fn candidates_around(&mut self, s: usize, queues: &mut [Queue]) {
         self.gather_for(s);
+        let rs = self.radii[s];
+        for class in 0..self.classes.len() {
+            if self.classes[class].active {
+                self.mark_class(class, rs);
+            }
+        }
+        self.three_sphere_candidates(s, queues);
         for (class, queue) in queues.iter_mut().enumerate() {
             if self.classes[class].active {
-                self.upper_candidates(s, class, queue);
+                self.wall_candidates(s, class, queue);
             }
         }
     }
 
-    /// Queues every valid resting position of a sphere of `class` that
-    /// touches sphere `s` and only older spheres and walls (neighbours from
-    /// [`Engine::gather_for`]).
-    fn upper_candidates(&mut self, s: usize, class: usize, queue: &mut Queue) {
+    /// Queues `center` (relative to sphere `s`) for `class` if it is inside
+    /// the box, below the top and clear of the class's neighbours.
+    fn push_if_valid(&self, s: usize, class: usize, c: Vector, rule: Rule, supports: &[Support], queue: &mut Queue) {
         let r = self.classes[class].radius;
-        let (ps, rs) = (self.centers[s], self.radii[s]);
-        let rho_s = rs + r;
-        let top = self.top_for(r);
-        self.select_neighbours(rs, r);
-        self.drop_hidden_neighbours(rho_s, r);
-        let stamp = self.len() as u32;
-        let own = Support::Sphere(s);
-        // `c` is relative to `ps` throughout.
-        let mut push = |engine: &Self, c: Vector, rule: Rule, supports: &[Support]| {
-            let center = ps + c;
-            if center.z <= top + PLACEMENT_TOLERANCE
-                && engine.inside_sideways(center, r)
-                && engine.clear_of_neighbours(c, r)
-            {
-                let supports = Supports::new(supports);
-                queue.push(Candidate { center, priority: center.z, stamp, supports, rule });
-            }
-        };
-        let neighbours = &self.neighbours;
-        let power = |rr: f64, rho: f64| 0.5 * (rr + rho_s * rho_s - rho * rho);
-        // Three spheres: s and two older neighbours close enough to be touched together.
+        let center = self.centers[s] + c;
+        let bit = 1u16 << class;
+        let clear = self.gathered.iter().filter(|e| e.mask & bit != 0).all(|e| {
+            let limit = r + e.radius - PLACEMENT_TOLERANCE;
+            (e.rel - c).length_squared() >= limit * limit
+        });
+        if center.z <= self.top_for(r) + PLACEMENT_TOLERANCE && self.inside_sideways(center, r) && clear {
+            let stamp = self.len() as u32;
+            queue.push(Candidate { center, priority: center.z, stamp, supports: Supports::new(supports), rule });
+        }
+    }
+
+    /// Three spheres: `s` and two older neighbours close enough to be touched
+    /// together. The geometry of a triple ([`TripleFrame`]) is shared by all
+    /// the classes for which both neighbours matter.
+    fn three_sphere_candidates(&self, s: usize, queues: &mut [Queue]) {
+        let rs = self.radii[s];
+        let neighbours = &self.gathered;
         for (i, a) in neighbours.iter().enumerate() {
-            if a.id as usize >= s {
+            if a.id as usize >= s || a.mask == 0 {
                 continue;
             }
-            let rho_a = a.radius + r;
-            let pa = power(a.rr, rho_a);
             for b in &neighbours[i + 1..] {
-                if b.id as usize >= s {
+                let both = a.mask & b.mask;
+                if b.id as usize >= s || both == 0 {
                     continue;
                 }
-                let rho_b = b.radius + r;
-                let reach = rho_a + rho_b;
-                if (b.rel - a.rel).length_squared() > reach * reach {
-                    continue;
-                }
-                let Some(c) = three_spheres_upper(rho_s, a.rel, a.rr, pa, b.rel, b.rr, power(b.rr, rho_b)) else {
-                    continue;
-                };
-                if held_by_three_unnormalised([c, c - a.rel, c - b.rel], [rho_s, rho_a, rho_b]) {
-                    let supports = [own, Support::Sphere(a.id as usize), Support::Sphere(b.id as usize)];
-                    push(self, c, Rule::ThreeSpheres, &supports);
+                let ab = (b.rel - a.rel).length_squared();
+                let mut frame = None;
+                for class in Bits(both) {
+                    let r = self.classes[class].radius;
+                    let (rho_s, rho_a, rho_b) = (rs + r, a.radius + r, b.radius + r);
+                    if ab > (rho_a + rho_b) * (rho_a + rho_b) {
+                        continue;
+                    }
+                    let Some(f) = *frame.get_or_insert_with(|| TripleFrame::new(a.rel, a.rr, b.rel, b.rr)) else {
+                        break;
+                    };
+                    let power = |rr: Real, rho: Real| 0.5 * (rr + rho_s * rho_s - rho * rho);
+                    let Some(c) = f.upper(rho_s, power(a.rr, rho_a), power(b.rr, rho_b)) else {
+                        continue;
+                    };
+                    if held_by_three_unnormalised([c, c - a.rel, c - b.rel], [rho_s, rho_a, rho_b]) {
+                        let supports =
+                            [Support::Sphere(s), Support::Sphere(a.id as usize), Support::Sphere(b.id as usize)];
+                        self.push_if_valid(s, class, c, Rule::ThreeSpheres, &supports, &mut queues[class]);
+                    }
                 }
             }
         }
-        // Side walls: only those that s can reach. The wall solvers take
-        // absolute coordinates (the wall positions are absolute).
+    }
+
+    /// Positions of a sphere of `class` touching `s` and the side walls it
+    /// can reach. The wall solvers take absolute coordinates (the wall
+    /// positions are absolute).
+    fn wall_candidates(&self, s: usize, class: usize, queue: &mut Queue) {
+        let r = self.classes[class].radius;
+        let (ps, rs) = (self.centers[s], self.radii[s]);
+        let rho_s = rs + r;
+        let bit = 1u16 << class;
+        let own = Support::Sphere(s);
         let walls = self.side_walls(r);
         for plane in &walls {
             if (ps[plane.axis] - plane.value).abs() > rho_s {
@@ -172,24 +207,22 @@ impl Engine<'_> {
             let wall = Support::Wall(plane.wall);
             let n_s = |c: Point| (c - ps) / rho_s;
             // Two spheres and the wall.
-            for a in &self.neighbours {
-                if a.id as usize >= s {
-                    continue;
-                }
+            for a in self.gathered.iter().filter(|a| a.mask & bit != 0 && (a.id as usize) < s) {
                 let rho_a = a.radius + r;
                 let pa = ps + a.rel;
                 let Some([_, c]) = two_spheres_plane(ps, rho_s, pa, rho_a, plane.axis, plane.value) else {
                     continue;
                 };
                 if held_by_three(n_s(c), (c - pa) / rho_a, plane.normal) {
-                    push(self, c - ps, Rule::TwoSpheresWall, &[own, Support::Sphere(a.id as usize), wall]);
+                    let supports = [own, Support::Sphere(a.id as usize), wall];
+                    self.push_if_valid(s, class, c - ps, Rule::TwoSpheresWall, &supports, queue);
                 }
             }
             // Leaning on the wall, directly above s across the wall (eq. 16).
             let across = if plane.axis == X { Y } else { X };
             if let Some([_, c]) = sphere_two_planes(ps, rho_s, plane.axis, plane.value, across, ps[across]) {
                 if held_by_two(n_s(c), plane.normal) {
-                    push(self, c - ps, Rule::SphereWall, &[own, wall]);
+                    self.push_if_valid(s, class, c - ps, Rule::SphereWall, &[own, wall], queue);
                 }
             }
             // In a vertical edge of the box: this x-wall and a y-wall.
@@ -197,11 +230,28 @@ impl Engine<'_> {
                 for other in walls.iter().filter(|p| p.axis == Y) {
                     if let Some([_, c]) = sphere_two_planes(ps, rho_s, plane.axis, plane.value, Y, other.value) {
                         if held_by_three(n_s(c), plane.normal, other.normal) {
-                            push(self, c - ps, Rule::SphereTwoWalls, &[own, wall, Support::Wall(other.wall)]);
+                            let supports = [own, wall, Support::Wall(other.wall)];
+                            self.push_if_valid(s, class, c - ps, Rule::SphereTwoWalls, &supports, queue);
                         }
                     }
                 }
             }
         }
+    }
+}
+
+/// The indices of the set bits of a class mask, lowest first.
+struct Bits(u16);
+
+impl Iterator for Bits {
+    type Item = usize;
+
+    fn next(&mut self) -> Option<usize> {
+        if self.0 == 0 {
+            return None;
+        }
+        let i = self.0.trailing_zeros() as usize;
+        self.0 &= self.0 - 1;
+        Some(i)
     }
 }

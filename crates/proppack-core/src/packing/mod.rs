@@ -200,6 +200,10 @@ struct Near {
     rr: Real,
     radius: Real,
     id: u32,
+    /// Bit `c` set: this neighbour matters for a new sphere of class `c`
+    /// (close enough to be touched together with the centre sphere, and not
+    /// hidden; see `mark_class`).
+    mask: u16,
 }
 
 /// The state of one simulation, in units of the largest particle diameter.
@@ -327,7 +331,7 @@ impl Engine<'_> {
             let rel = e.center - p;
             let rr = rel.length_squared();
             if e.id != id && rr < limit * limit {
-                gathered.push(Near { rel, rr, radius: e.radius, id: e.id });
+                gathered.push(Near { rel, rr, radius: e.radius, id: e.id, mask: 0 });
             }
             ControlFlow::Continue(())
         });
