@@ -4,5 +4,6 @@
 mod analysis;
 mod errors;
 mod geometry;
+mod hard_cases;
 mod io;
 mod packing;
