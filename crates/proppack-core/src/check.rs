@@ -6,7 +6,8 @@
 //! frictionless force balance of [`crate::geometry::support`] over all its
 //! contacts (spheres, side walls, floor) can carry its weight. For packs
 //! built by proppack it also checks the recorded supports: each touches the
-//! sphere, was placed before it, and together they hold it.
+//! sphere, was placed before it, and together they hold it (files keep the
+//! rules but not the supports, so packs read back skip this part).
 //!
 //! Tolerances are fractions of the largest diameter in the pack.
 
@@ -209,6 +210,9 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
             violations.push(Violation { sphere: i, kind: ViolationKind::NotFinite, amount: 0.0 });
         }
     }
+    // Files keep the rules but not the supports: check recorded supports only
+    // for packs that have them.
+    let has_supports = packing.supports.iter().any(|s| !s.is_empty());
     let walls = [Wall::Floor, Wall::XMin, Wall::XMax, Wall::YMin, Wall::YMax];
     let mut normals: Vec<Vector> = Vec::new();
     for i in (0..n).filter(|&i| finite(i)) {
@@ -266,7 +270,7 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
             report.suspended += 1;
             violations.push(Violation { sphere: i, kind: ViolationKind::Suspended, amount: 0.0 });
         }
-        if packing.rules[i] != Rule::Imported {
+        if has_supports && packing.rules[i] != Rule::Imported {
             let (ok, residual) = recorded_supports_hold(packing, i, overlap_tol, contact_tol);
             report.max_support_residual = report.max_support_residual.max(residual / d_max);
             if !ok {

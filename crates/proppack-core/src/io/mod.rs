@@ -1,1 +1,553 @@
-//! File formats: CSV, VTK PolyData, LAMMPS data, extended XYZ.
+//! File formats: CSV, VTK XML PolyData, LAMMPS/LIGGGHTS data, extended XYZ.
+//!
+//! | format | extension | box stored | rules stored | for |
+//! | --- | --- | --- | --- | --- |
+//! | [`Format::Csv`] | `.csv` | no | `rule` column (names) | spreadsheets, pandas, numpy |
+//! | [`Format::Vtp`] | `.vtp` | FieldData `box` | point data `rule` (codes) | ParaView, VTK |
+//! | [`Format::LammpsData`] | `.data`, `.lmp` | `xlo xhi` lines | `# name` comment on each atom line | LAMMPS, LIGGGHTS `read_data` |
+//! | [`Format::Xyz`] | `.xyz` | `Lattice=` | `rule` property (codes) | OVITO, ASE |
+//!
+//! [`write()`] and [`read`] pick the format from the file extension; the
+//! `write_*` / `read_*` functions of each format work on any [`Write`] /
+//! [`BufRead`], so packs can go through memory. Every writer writes numbers
+//! in Rust's shortest round-trip decimal form, so write-then-read gives back
+//! identical centres, radii, rules and box (bit for bit, `-0.0` included).
+//! Rules are written as their names ([`Rule::name`]) in CSV and LAMMPS
+//! files and as their stable codes (`rule as u8`) in VTP and XYZ; readers
+//! take either. Supports are not stored: a pack read back has rules but no
+//! recorded supports.
+//!
+//! ## The box
+//! Readers take an `Option<Fracture>`: `Some` always wins over a box stored
+//! in the file (like `proppack check FILE --box W H L`). With `None`, the
+//! file's box is used, and where the file has none (CSV, a VTP or XYZ file
+//! from another tool) the box is inferred as `[0, max(x + r)] x [0, max(y +
+//! r)] x [0, max(z + r)]`: the smallest box with a corner at the origin that
+//! holds every sphere. Spheres at negative coordinates are *not* shifted; the
+//! checker will then report them outside the box.
+//!
+//! ## Units
+//! proppack lengths are in one unit of the caller's choice (millimetres by
+//! convention), and CSV, VTP and XYZ files hold them unchanged. LAMMPS and
+//! LIGGGHTS run in SI, so the data file converts: by default from
+//! millimetres in the pack to metres in the file ([`LammpsOptions`], whose
+//! title line states the unit). The conversion shifts the decimal exponent of
+//! the shortest round-trip text of each number instead of multiplying floats,
+//! so it is exact: reading the file back gives the original bits.
+//!
+//! ## Showing spheres in ParaView
+//! Open the `.vtp`, apply *Filters > Glyph* with *Glyph Type* = Sphere,
+//! *Scale Array* = `radius`, *Scale Factor* = 2 (the glyph sphere has radius
+//! 0.5) and *Glyph Mode* = All Points; colour by `rule` or by *Points Z*.
+//!
+//! ## Hostile input
+//! Every reader returns [`Error::Parse`] with the 1-based line number for
+//! malformed input (truncated files, missing columns, text or NaN/inf in a
+//! number field, non-positive radii, empty files) and never panics; the
+//! readers are fuzzed (`fuzz/` at the repository root). Counts in headers
+//! are never trusted for allocation: at most [`PREALLOCATE_LIMIT`] entries
+//! are reserved up front, the rest grows with the data actually read.
+//!
+//! # Example
+//! ```
+//! use proppack_core::{io, math::point, Fracture, Packing};
+//!
+//! let pack = Packing::from_arrays(
+//!     Fracture::new(1.0, 1.0, 2.0),
+//!     vec![point(0.5, 0.5, 0.5), point(0.5, 0.5, 1.5)],
+//!     vec![0.5, 0.5],
+//! )?;
+//! let mut bytes = Vec::new();
+//! io::write_csv(&mut bytes, &pack)?;
+//! assert!(bytes.starts_with(b"x,y,z,r,rule\n0.5,0.5,0.5,0.5,imported\n"));
+//! let back = io::read_csv(&bytes[..], Some(pack.fracture))?;
+//! assert_eq!(back.centers, pack.centers);
+//! assert_eq!(back.radii, pack.radii);
+//! # Ok::<(), proppack_core::Error>(())
+//! ```
+
+mod csv;
+mod lammps;
+mod vtk;
+mod xyz;
+
+use std::fmt;
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::path::Path;
+
+pub use csv::{read_csv, write_csv};
+pub use lammps::{DEFAULT_DENSITY, LammpsOptions, LengthUnit, read_lammps, write_lammps};
+pub use vtk::{read_vtp, write_vtp};
+pub use xyz::{read_xyz, write_xyz};
+
+use crate::error::Error;
+use crate::math::{Point, Real};
+use crate::pack::{Packing, Rule};
+use crate::scene::Fracture;
+
+/// The path named in errors of the in-memory readers.
+pub const INPUT: &str = "<input>";
+/// The path named in errors of the in-memory writers.
+pub const OUTPUT: &str = "<output>";
+
+/// At most this many spheres are reserved up front from a count read in a
+/// file header; beyond it, arrays grow with the data actually present, so a
+/// hostile count cannot make a reader allocate memory the file does not back.
+pub const PREALLOCATE_LIMIT: usize = 1 << 16;
+
+/// A pack file format.
+///
+/// # Example
+/// ```
+/// use proppack_core::io::Format;
+/// use std::path::Path;
+/// assert_eq!(Format::from_path(Path::new("out/pack.VTP"))?, Format::Vtp);
+/// assert_eq!(Format::from_path(Path::new("pack.lmp"))?, Format::LammpsData);
+/// assert!(Format::from_path(Path::new("pack.txt")).is_err());
+/// # Ok::<(), proppack_core::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Comma-separated values with a header `x,y,z,r,rule` (see [`write_csv`]).
+    Csv,
+    /// VTK XML PolyData, ASCII (see [`write_vtp`]).
+    Vtp,
+    /// LAMMPS/LIGGGHTS data file, atom_style sphere (see [`write_lammps`]).
+    LammpsData,
+    /// Extended XYZ (see [`write_xyz`]).
+    Xyz,
+}
+
+impl Format {
+    /// Every format.
+    pub const ALL: [Format; 4] = [Format::Csv, Format::Vtp, Format::LammpsData, Format::Xyz];
+
+    /// The format of a file, from its extension (case-insensitive): `.csv`,
+    /// `.vtp`, `.data` or `.lmp`, `.xyz`.
+    ///
+    /// # Errors
+    /// [`Error::File`] for a missing or unknown extension, listing the known ones.
+    pub fn from_path(path: &Path) -> Result<Format, Error> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("csv") => Ok(Format::Csv),
+            Some("vtp") => Ok(Format::Vtp),
+            Some("data" | "lmp") => Ok(Format::LammpsData),
+            Some("xyz") => Ok(Format::Xyz),
+            other => Err(Error::File {
+                path: path.display().to_string(),
+                message: format!(
+                    "{} is not a known pack format; use .csv, .vtp, .data (or .lmp) or .xyz",
+                    other.map_or_else(|| "no extension".to_owned(), |e| format!("extension '.{e}'"))
+                ),
+            }),
+        }
+    }
+
+    /// The usual file extension, without the dot.
+    pub const fn extension(self) -> &'static str {
+        match self {
+            Format::Csv => "csv",
+            Format::Vtp => "vtp",
+            Format::LammpsData => "data",
+            Format::Xyz => "xyz",
+        }
+    }
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Format::Csv => "CSV",
+            Format::Vtp => "VTK PolyData",
+            Format::LammpsData => "LAMMPS data",
+            Format::Xyz => "extended XYZ",
+        })
+    }
+}
+
+/// Settings of the writers; only the LAMMPS data file has any.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WriteOptions {
+    /// Units and density of the LAMMPS data file.
+    pub lammps: LammpsOptions,
+}
+
+/// Settings of the readers.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReadOptions {
+    /// The box; `None`: the file's, else inferred (see the [module docs](self)).
+    pub fracture: Option<Fracture>,
+    /// Units of the LAMMPS data file.
+    pub lammps: LammpsOptions,
+}
+
+/// Writes a pack to `path` in the format of its extension, with default options.
+///
+/// # Errors
+/// [`Error::File`] for an unknown extension or an OS error,
+/// [`Error::InvalidSphere`] / [`Error::LengthMismatch`] for a pack whose
+/// arrays are not finite or not parallel.
+///
+/// # Example
+/// ```
+/// use proppack_core::{io, math::point, Fracture, Packing};
+/// let pack = Packing::from_arrays(Fracture::new(1.0, 1.0, 1.0), vec![point(0.5, 0.5, 0.5)], vec![0.5])?;
+/// let dir = std::env::temp_dir().join(format!("proppack-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let path = dir.join("one.vtp");
+/// io::write(&path, &pack)?;
+/// let back = io::read(&path, None)?;
+/// assert_eq!((back.fracture, back.centers, back.radii), (pack.fracture, pack.centers, pack.radii));
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// # Ok::<(), proppack_core::Error>(())
+/// ```
+pub fn write(path: &Path, pack: &Packing) -> Result<(), Error> {
+    write_with(path, pack, Format::from_path(path)?, &WriteOptions::default())
+}
+
+/// Writes a pack to `path` in the given format.
+///
+/// # Errors
+/// As [`write()`].
+pub fn write_with(path: &Path, pack: &Packing, format: Format, options: &WriteOptions) -> Result<(), Error> {
+    let named = |e: Error| with_path(e, path);
+    // Validate before creating the file, so that a bad pack leaves no half-written file.
+    check_writable(pack)?;
+    let file =
+        File::create(path).map_err(|e| Error::File { path: path.display().to_string(), message: e.to_string() })?;
+    let mut out = BufWriter::new(file);
+    write_to(&mut out, pack, format, options).map_err(named)?;
+    out.flush().map_err(|e| named(io_error(OUTPUT, &e)))
+}
+
+/// Writes a pack to any writer in the given format.
+///
+/// # Errors
+/// [`Error::File`] (path `<output>`) for a failed write; as [`write()`] for a bad pack.
+pub fn write_to(out: &mut impl Write, pack: &Packing, format: Format, options: &WriteOptions) -> Result<(), Error> {
+    match format {
+        Format::Csv => write_csv(out, pack),
+        Format::Vtp => write_vtp(out, pack),
+        Format::LammpsData => write_lammps(out, pack, &options.lammps),
+        Format::Xyz => write_xyz(out, pack),
+    }
+}
+
+/// Reads a pack from `path` in the format of its extension, with default
+/// options and the given box (see the [module docs](self) for `None`).
+///
+/// Spheres keep the rules stored in the file ([`Rule::Imported`] where it
+/// stores none) and get no recorded supports.
+///
+/// # Errors
+/// [`Error::File`] for an unknown extension or an OS error, [`Error::Parse`]
+/// (with the path and line) for a malformed file, and the errors of
+/// [`Packing::from_arrays`] for an unusable box.
+///
+/// # Example
+/// ```
+/// use proppack_core::io;
+/// let dir = std::env::temp_dir().join(format!("proppack-doc-read-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let path = dir.join("two.csv");
+/// std::fs::write(&path, "x,y,z,radius\n1,1,1,1\n3,1,1,1\n").unwrap();
+/// let pack = io::read(&path, None)?;
+/// assert_eq!(pack.len(), 2);
+/// assert_eq!(pack.fracture, proppack_core::Fracture::new(4.0, 2.0, 2.0)); // inferred
+/// std::fs::write(&path, "x,y,z,r\n1,1,abc,1\n").unwrap();
+/// let err = io::read(&path, None).unwrap_err().to_string();
+/// assert!(err.ends_with("two.csv:2: column z: 'abc' is not a number"), "{err}");
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// # Ok::<(), proppack_core::Error>(())
+/// ```
+pub fn read(path: &Path, fracture: Option<Fracture>) -> Result<Packing, Error> {
+    read_with(path, Format::from_path(path)?, &ReadOptions { fracture, ..ReadOptions::default() })
+}
+
+/// Reads a pack from `path` in the given format.
+///
+/// # Errors
+/// As [`read`].
+pub fn read_with(path: &Path, format: Format, options: &ReadOptions) -> Result<Packing, Error> {
+    let file =
+        File::open(path).map_err(|e| Error::File { path: path.display().to_string(), message: e.to_string() })?;
+    read_from(BufReader::new(file), format, options).map_err(|e| with_path(e, path))
+}
+
+/// Reads a pack from any reader in the given format (errors name `<input>`).
+///
+/// # Errors
+/// As [`read`].
+pub fn read_from(input: impl BufRead, format: Format, options: &ReadOptions) -> Result<Packing, Error> {
+    match format {
+        Format::Csv => read_csv(input, options.fracture),
+        Format::Vtp => read_vtp(input, options.fracture),
+        Format::LammpsData => read_lammps(input, options.fracture, &options.lammps),
+        Format::Xyz => read_xyz(input, options.fracture),
+    }
+}
+
+/// Puts the real path into errors made by the in-memory readers and writers.
+fn with_path(error: Error, path: &Path) -> Error {
+    match error {
+        Error::Parse { path: p, line, message } if p == INPUT => {
+            Error::Parse { path: path.display().to_string(), line, message }
+        }
+        Error::File { path: p, message } if p == INPUT || p == OUTPUT => {
+            Error::File { path: path.display().to_string(), message }
+        }
+        other => other,
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Helpers shared by the formats.
+
+/// A parse error of an in-memory reader.
+pub(crate) fn parse_error(line: usize, message: impl Into<String>) -> Error {
+    Error::Parse { path: INPUT.to_owned(), line, message: message.into() }
+}
+
+/// An OS error while reading or writing.
+pub(crate) fn io_error(path: &str, error: &std::io::Error) -> Error {
+    Error::File { path: path.to_owned(), message: error.to_string() }
+}
+
+/// Maps a failed write to [`Error::File`] on `<output>`.
+pub(crate) fn write_error(error: &std::io::Error) -> Error {
+    io_error(OUTPUT, error)
+}
+
+/// A number in its shortest round-trip decimal form: plain (`0.3`, `12`) in
+/// the usual range, scientific (`1e-300`, `2.5e20`) outside it so that
+/// extreme values stay short.
+#[derive(Clone, Copy)]
+pub(crate) struct Num(pub Real);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        let a = x.abs();
+        if a == 0.0 || (1e-5..1e16).contains(&a) || !x.is_finite() { write!(f, "{x}") } else { write!(f, "{x:e}") }
+    }
+}
+
+/// Lines of a text input, numbered from 1, with `\r\n` / `\n` stripped and
+/// UTF-8 checked.
+pub(crate) struct Lines<R> {
+    input: R,
+    buf: Vec<u8>,
+    /// Number of the line last returned (0 before the first).
+    pub number: usize,
+}
+
+impl<R: BufRead> Lines<R> {
+    pub(crate) fn new(input: R) -> Self {
+        Self { input, buf: Vec::new(), number: 0 }
+    }
+
+    /// The next line and its number, or `None` at the end of the input.
+    pub(crate) fn next_line(&mut self) -> Result<Option<(usize, &str)>, Error> {
+        self.buf.clear();
+        let n = self.input.read_until(b'\n', &mut self.buf).map_err(|e| io_error(INPUT, &e))?;
+        if n == 0 {
+            return Ok(None);
+        }
+        self.number += 1;
+        if self.buf.last() == Some(&b'\n') {
+            self.buf.pop();
+            if self.buf.last() == Some(&b'\r') {
+                self.buf.pop();
+            }
+        }
+        let mut text = std::str::from_utf8(&self.buf)
+            .map_err(|e| parse_error(self.number, format!("not valid UTF-8 text (byte {})", e.valid_up_to() + 1)))?;
+        if self.number == 1 {
+            text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        }
+        Ok(Some((self.number, text)))
+    }
+}
+
+/// Parses a finite number from field `column` of line `line`.
+pub(crate) fn parse_real(token: &str, line: usize, column: &str) -> Result<Real, Error> {
+    let value: Real =
+        token.parse().map_err(|_| parse_error(line, format!("column {column}: '{token}' is not a number")))?;
+    if !value.is_finite() {
+        return Err(parse_error(line, format!("column {column}: '{token}' is not a finite number")));
+    }
+    Ok(value)
+}
+
+/// Checks a radius read from a file.
+pub(crate) fn check_radius(r: Real, token: &str, line: usize, column: &str) -> Result<Real, Error> {
+    if r > 0.0 && r.is_finite() {
+        Ok(r)
+    } else {
+        Err(parse_error(line, format!("column {column}: '{token}' is not a positive size")))
+    }
+}
+
+/// A rule from its name (`three_spheres`) or its code (`4`).
+pub(crate) fn parse_rule(token: &str, line: usize, column: &str) -> Result<Rule, Error> {
+    let rule = match token.parse::<u8>() {
+        Ok(code) => Rule::from_code(code),
+        Err(_) => Rule::from_name(token),
+    };
+    rule.ok_or_else(|| {
+        let names: Vec<&str> = Rule::ALL.iter().map(|r| r.name()).collect();
+        parse_error(
+            line,
+            format!(
+                "column {column}: '{token}' is not a rule (a code 0 to {} or one of {})",
+                Rule::ALL.len() - 1,
+                names.join(", ")
+            ),
+        )
+    })
+}
+
+/// Checks a box side read from a file.
+pub(crate) fn check_side(value: Real, token: &str, line: usize, name: &str) -> Result<Real, Error> {
+    if value > 0.0 && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(parse_error(line, format!("box {name} '{token}' is not a positive finite number")))
+    }
+}
+
+/// Spheres read from a file, before the box is settled.
+#[derive(Default)]
+pub(crate) struct Spheres {
+    pub centers: Vec<Point>,
+    pub radii: Vec<Real>,
+    pub rules: Vec<Rule>,
+}
+
+impl Spheres {
+    /// Room for `count` spheres, but at most [`PREALLOCATE_LIMIT`].
+    pub(crate) fn with_capacity(count: usize) -> Self {
+        let n = count.min(PREALLOCATE_LIMIT);
+        Self { centers: Vec::with_capacity(n), radii: Vec::with_capacity(n), rules: Vec::with_capacity(n) }
+    }
+
+    pub(crate) fn push(&mut self, center: Point, radius: Real, rule: Rule) {
+        self.centers.push(center);
+        self.radii.push(radius);
+        self.rules.push(rule);
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.centers.len()
+    }
+
+    /// The pack, in the box `given`, else `stored` (the file's), else the
+    /// inferred one. `last_line` is named when there is no box to be had.
+    pub(crate) fn into_packing(
+        self,
+        given: Option<Fracture>,
+        stored: Option<Fracture>,
+        last_line: usize,
+    ) -> Result<Packing, Error> {
+        let fracture = match given.or(stored) {
+            Some(f) => f,
+            None => self.inferred_box(last_line)?,
+        };
+        let mut pack = Packing::from_arrays(fracture, self.centers, self.radii)?;
+        pack.rules = self.rules;
+        Ok(pack)
+    }
+
+    fn inferred_box(&self, last_line: usize) -> Result<Fracture, Error> {
+        if self.centers.is_empty() {
+            return Err(parse_error(
+                last_line,
+                "the file holds no sphere and no box, so the box cannot be inferred; give the box",
+            ));
+        }
+        let mut hi = [Real::NEG_INFINITY; 3];
+        for (c, &r) in self.centers.iter().zip(&self.radii) {
+            for (h, x) in hi.iter_mut().zip(c.to_array()) {
+                *h = h.max(x + r);
+            }
+        }
+        let fracture = Fracture::new(hi[0], hi[1], hi[2]);
+        fracture.validate().map_err(|e| {
+            parse_error(
+                last_line,
+                format!("the box inferred from the spheres, [0, max(x + r)] etc., is not usable ({e}); give the box"),
+            )
+        })?;
+        Ok(fracture)
+    }
+}
+
+/// Checks that a pack can be written and read back: parallel arrays, finite
+/// centres, positive finite radii, a usable box.
+pub(crate) fn check_writable(pack: &Packing) -> Result<(), Error> {
+    let n = pack.centers.len();
+    if pack.radii.len() != n {
+        return Err(Error::LengthMismatch { name: "radii", found: pack.radii.len(), expected: n });
+    }
+    if pack.rules.len() != n {
+        return Err(Error::LengthMismatch { name: "rules", found: pack.rules.len(), expected: n });
+    }
+    pack.fracture.validate()?;
+    for (index, (c, &r)) in pack.centers.iter().zip(&pack.radii).enumerate() {
+        if !c.is_finite() {
+            return Err(Error::InvalidSphere { index, reason: format!("centre {c} is not finite") });
+        }
+        if !(r.is_finite() && r > 0.0) {
+            return Err(Error::InvalidSphere { index, reason: format!("radius {r} is not a positive finite number") });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short_and_round_trip() {
+        for (x, s) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (0.3, "0.3"),
+            (12.0, "12"),
+            (1e-300, "1e-300"),
+            (1e300, "1e300"),
+            (5e-324, "5e-324"),
+            (1e-5, "0.00001"),
+            (1e16, "1e16"),
+            (-2.5e-7, "-2.5e-7"),
+        ] {
+            assert_eq!(Num(x).to_string(), s);
+            let back: Real = s.parse().unwrap();
+            assert_eq!(back.to_bits(), x.to_bits(), "{s}");
+        }
+    }
+
+    #[test]
+    fn lines_strip_endings_and_bom() {
+        let mut lines = Lines::new(&b"\xef\xbb\xbfa\r\nb\n\nc"[..]);
+        assert_eq!(lines.next_line().unwrap(), Some((1, "a")));
+        assert_eq!(lines.next_line().unwrap(), Some((2, "b")));
+        assert_eq!(lines.next_line().unwrap(), Some((3, "")));
+        assert_eq!(lines.next_line().unwrap(), Some((4, "c")));
+        assert_eq!(lines.number, 4);
+        assert_eq!(lines.next_line().unwrap(), None);
+        let mut bad = Lines::new(&b"ok\n\xff\n"[..]);
+        bad.next_line().unwrap();
+        assert!(matches!(bad.next_line(), Err(Error::Parse { line: 2, .. })));
+    }
+
+    #[test]
+    fn rules_by_name_or_code() {
+        assert_eq!(parse_rule("three_spheres", 1, "rule").unwrap(), Rule::ThreeSpheres);
+        assert_eq!(parse_rule("4", 1, "rule").unwrap(), Rule::ThreeSpheres);
+        assert!(parse_rule("9", 3, "rule").unwrap_err().to_string().contains("'9' is not a rule"));
+    }
+}

@@ -1,1 +1,442 @@
-//! Integration tests: io.
+//! Integration tests: io. Round trips of every format (a simulated pack and
+//! hand-made extreme values), files by path, hostile input, the fuzz corpus
+//! replayed, and a LIGGGHTS run that starts from a written data file.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use proppack_core::io::{self, Format, LammpsOptions, LengthUnit, ReadOptions, WriteOptions};
+use proppack_core::math::point;
+use proppack_core::{Error, Fracture, Options, Packing, Rule, Scene, check, simulate};
+
+/// The small pack of these tests (about 100 spheres), checked.
+fn small_pack() -> Packing {
+    let pack = simulate(&Scene::new(3.0, 3.0, 4.0, 0.6), &Options::with_seed(1)).unwrap();
+    check(&pack).unwrap();
+    assert!(pack.len() > 50, "{} spheres", pack.len());
+    pack
+}
+
+/// A pack of extreme but valid values, with every rule; not a physical pack.
+fn extreme_pack() -> Packing {
+    let values =
+        [1e-300, -0.0, 0.0, 1e300, 5e-324, -5e-324, f64::MIN_POSITIVE, 0.1 + 0.2, 1.0 / 3.0, -1e300, 123_456.789];
+    let centers: Vec<_> = (0..values.len())
+        .map(|i| point(values[i], values[(i + 3) % values.len()], values[(i + 7) % values.len()]))
+        .collect();
+    let radii: Vec<f64> =
+        (0..values.len()).map(|i| [1e-300, 1e300, 5e-324, 0.3, 2.0 / 3.0, f64::MAX / 2.0, 1e-5, 1e16][i % 8]).collect();
+    let mut pack = Packing::from_arrays(Fracture::new(1e300, 1e-300, 2.5), centers, radii).unwrap();
+    pack.rules = (0..pack.len()).map(|i| Rule::ALL[i % Rule::ALL.len()]).collect();
+    pack
+}
+
+/// Bit-for-bit equality of box, centres, radii and (where the format keeps them) rules.
+fn assert_same(a: &Packing, b: &Packing, format: Format) {
+    let bits = |p: &Packing| -> Vec<[u64; 4]> {
+        p.centers
+            .iter()
+            .zip(&p.radii)
+            .map(|(c, r)| [c.x.to_bits(), c.y.to_bits(), c.z.to_bits(), r.to_bits()])
+            .collect()
+    };
+    let sides = |f: &Fracture| f.size().map(f64::to_bits);
+    assert_eq!(sides(&a.fracture), sides(&b.fracture), "{format}: box");
+    assert_eq!(bits(a), bits(b), "{format}: centres and radii");
+    assert_eq!(a.rules, b.rules, "{format}: rules");
+}
+
+fn round_trip(pack: &Packing, format: Format, fracture: Option<Fracture>) -> Packing {
+    let mut bytes = Vec::new();
+    io::write_to(&mut bytes, pack, format, &WriteOptions::default()).unwrap();
+    io::read_from(&bytes[..], format, &ReadOptions { fracture, ..ReadOptions::default() })
+        .unwrap_or_else(|e| panic!("{format}: {e}\n{}", String::from_utf8_lossy(&bytes)))
+}
+
+#[test]
+fn every_format_round_trips_a_simulated_pack() {
+    let pack = small_pack();
+    for format in Format::ALL {
+        // CSV stores no box: give it; the others restore their own.
+        let given = (format == Format::Csv).then_some(pack.fracture);
+        let back = round_trip(&pack, format, given);
+        assert_same(&pack, &back, format);
+        assert_eq!(back.summary.count, pack.len());
+    }
+}
+
+#[test]
+fn every_format_round_trips_extreme_values() {
+    let pack = extreme_pack();
+    for format in Format::ALL {
+        let given = (format == Format::Csv).then_some(pack.fracture);
+        assert_same(&pack, &round_trip(&pack, format, given), format);
+    }
+}
+
+#[test]
+fn lammps_units_convert_exactly_both_ways() {
+    let pack = small_pack();
+    for pack_unit in LengthUnit::ALL {
+        for file_unit in LengthUnit::ALL {
+            let lammps = LammpsOptions { pack_unit, file_unit, density: 2.65 };
+            let mut bytes = Vec::new();
+            io::write_lammps(&mut bytes, &pack, &lammps).unwrap();
+            let text = String::from_utf8(bytes).unwrap();
+            assert!(text.lines().next().unwrap().contains(&format!("lengths in {file_unit} ")), "{text}");
+            // The title names the unit, so a reader with other defaults still gets it right.
+            let reader = LammpsOptions { pack_unit, ..LammpsOptions::default() };
+            let back = io::read_lammps(text.as_bytes(), None, &reader).unwrap();
+            assert_same(&pack, &back, Format::LammpsData);
+        }
+    }
+    // The default file is in metres: a 3 mm wide box is 0.003 m.
+    let mut bytes = Vec::new();
+    io::write_lammps(&mut bytes, &pack, &LammpsOptions::default()).unwrap();
+    let text = String::from_utf8(bytes).unwrap();
+    assert!(text.contains("\n0 3e-3 xlo xhi\n0 3e-3 ylo yhi\n0 4e-3 zlo zhi\n"), "{text}");
+    let first_atom = text.lines().find(|l| l.starts_with("1 1 ")).unwrap();
+    let d: f64 = first_atom.split_whitespace().nth(2).unwrap().parse().unwrap();
+    assert!((d - 6e-4).abs() < 1e-15, "{first_atom}");
+    // A file from another tool without the title's unit: `file_unit` says it.
+    let foreign = "LIGGGHTS data\n1 atoms\n0 2 xlo xhi\n0 2 ylo yhi\n0 2 zlo zhi\nAtoms\n\n1 1 2 2.65 1 1 1\n";
+    let cm = LammpsOptions { file_unit: LengthUnit::Centimetre, ..LammpsOptions::default() };
+    let read = io::read_lammps(foreign.as_bytes(), None, &cm).unwrap();
+    assert_eq!(read.fracture, Fracture::new(20.0, 20.0, 20.0));
+    assert_eq!((read.centers[0], read.radii[0]), (point(10.0, 10.0, 10.0), 10.0));
+}
+
+#[test]
+fn files_by_path_pick_the_format_and_name_the_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let pack = small_pack();
+    for (name, format) in [
+        ("a.csv", Format::Csv),
+        ("b.vtp", Format::Vtp),
+        ("c.data", Format::LammpsData),
+        ("d.LMP", Format::LammpsData),
+        ("e.xyz", Format::Xyz),
+    ] {
+        let path = dir.path().join(name);
+        assert_eq!(Format::from_path(&path).unwrap(), format);
+        io::write(&path, &pack).unwrap();
+        let given = (format == Format::Csv).then_some(pack.fracture);
+        assert_same(&pack, &io::read(&path, given).unwrap(), format);
+    }
+    // A box given to the reader wins over the file's.
+    let other = Fracture::new(9.0, 9.0, 9.0);
+    assert_eq!(io::read(&dir.path().join("b.vtp"), Some(other)).unwrap().fracture, other);
+    // Without a box, CSV infers the smallest box at the origin holding every sphere.
+    let inferred = io::read(&dir.path().join("a.csv"), None).unwrap().fracture;
+    for (axis, side) in inferred.size().into_iter().enumerate() {
+        let max = pack.centers.iter().zip(&pack.radii).map(|(c, r)| c[axis] + r).fold(0.0, f64::max);
+        assert_eq!(side, max);
+        assert!(side <= pack.fracture.size()[axis]);
+    }
+
+    let unknown = dir.path().join("pack.txt");
+    let e = io::write(&unknown, &pack).unwrap_err().to_string();
+    assert!(e.contains("extension '.txt' is not a known pack format"), "{e}");
+    assert!(!unknown.exists());
+    let missing = dir.path().join("missing.csv");
+    assert!(matches!(io::read(&missing, None), Err(Error::File { .. })));
+    std::fs::write(dir.path().join("bad.xyz"), "1\nProperties=pos:R:3:radius:R:1\n0 0 zzz 1\n").unwrap();
+    match io::read(&dir.path().join("bad.xyz"), None) {
+        Err(Error::Parse { path, line, message }) => {
+            assert!(path.ends_with("bad.xyz"), "{path}");
+            assert_eq!((line, message.as_str()), (3, "column z: 'zzz' is not a number"));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn writers_refuse_packs_they_could_not_read_back() {
+    let mut pack = small_pack();
+    pack.radii[3] = f64::NAN;
+    for format in Format::ALL {
+        let e = io::write_to(&mut Vec::new(), &pack, format, &WriteOptions::default()).unwrap_err();
+        assert!(matches!(e, Error::InvalidSphere { index: 3, .. }), "{format}: {e}");
+    }
+    let mut short = small_pack();
+    short.rules.pop();
+    assert!(matches!(io::write_csv(&mut Vec::new(), &short), Err(Error::LengthMismatch { name: "rules", .. })));
+    // A data file stores diameters: 2r must be finite.
+    let mut huge = small_pack();
+    huge.radii[0] = f64::MAX;
+    let e = io::write_lammps(&mut Vec::new(), &huge, &LammpsOptions::default()).unwrap_err();
+    assert!(matches!(e, Error::InvalidSphere { index: 0, .. }), "{e}");
+    let bad_density = LammpsOptions { density: 0.0, ..LammpsOptions::default() };
+    assert!(io::write_lammps(&mut Vec::new(), &small_pack(), &bad_density).is_err());
+}
+
+#[test]
+fn files_of_other_tools_read_and_check() {
+    // A plain CSV from elsewhere: no rule column, so rules are `Imported`
+    // and `check` finds the supports from the contacts.
+    let pack = small_pack();
+    let mut text = String::from("radius,z,x,y,id\n");
+    for (i, (c, r)) in pack.centers.iter().zip(&pack.radii).enumerate() {
+        writeln!(text, "{r},{},{},{},{i}", c.z, c.x, c.y).unwrap();
+    }
+    let read = io::read_csv(text.as_bytes(), Some(pack.fracture)).unwrap();
+    assert!(read.rules.iter().all(|&r| r == Rule::Imported));
+    assert_eq!(read.centers, pack.centers);
+    check(&read).unwrap();
+}
+
+#[test]
+fn hostile_input_gives_line_numbered_errors() {
+    let cases: [(Format, &str, usize, &str); 12] = [
+        (Format::Csv, "", 1, "empty file"),
+        (Format::Csv, "x,y,z,r\n0,0,0,1\n0,0,0", 3, "column r is missing"),
+        (Format::Csv, "x,y,r\n", 1, "no column 'z'"),
+        (Format::Csv, "x,y,z,r\n1,1,1,-0.5\n", 2, "'-0.5' is not a positive size"),
+        (Format::Xyz, "", 1, "empty file"),
+        (Format::Xyz, "3\nProperties=pos:R:3:radius:R:1\n1 1 1 1\n", 3, "the file ends after 1 of 3 atoms"),
+        (Format::Xyz, "1\nProperties=pos:R:3:radius:R:1\n1 nan 1 1\n", 3, "'nan' is not a finite number"),
+        (Format::LammpsData, "", 1, "empty file"),
+        (
+            Format::LammpsData,
+            "t\n1000000000000000000 atoms\nAtoms\n\n1 1 1 1 0 0 0\n",
+            5,
+            "ends after 1 of 1000000000000000000 atoms",
+        ),
+        (Format::LammpsData, "t\n1 atoms\nAtoms\n\n1 1 1 1 0 zero 0\n", 5, "column y: 'zero' is not a number"),
+        (Format::Vtp, "", 1, "empty file"),
+        (
+            Format::Vtp,
+            "<VTKFile type=\"PolyData\">\n<PolyData>\n<Piece NumberOfPoints=\"1\">\n",
+            3,
+            "ends inside <Piece>",
+        ),
+    ];
+    for (format, text, want_line, want) in cases {
+        match io::read_from(text.as_bytes(), format, &ReadOptions::default()) {
+            Err(Error::Parse { path, line, message }) => {
+                assert_eq!(path, "<input>");
+                assert_eq!(line, want_line, "{format} {text:?}: {message}");
+                assert!(message.contains(want), "{format} {text:?}: {message}");
+            }
+            other => panic!("{format} {text:?}: {other:?}"),
+        }
+    }
+}
+
+/// `fuzz/corpus/<target>/`, with the format each target reads.
+fn corpus_dirs() -> Vec<(PathBuf, Format)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
+    [
+        ("read_csv", Format::Csv),
+        ("read_vtp", Format::Vtp),
+        ("read_lammps", Format::LammpsData),
+        ("read_xyz", Format::Xyz),
+    ]
+    .into_iter()
+    .map(|(target, format)| (root.join(target), format))
+    .collect()
+}
+
+/// Every committed fuzz corpus file (valid, truncated, garbage, and any crash
+/// the fuzzer found) goes through its reader without a panic; what reads
+/// also writes and reads back unchanged (the fuzz targets' own property).
+#[test]
+fn fuzz_corpus_replays_without_panics() {
+    let mut total = 0;
+    let mut failures = Vec::new();
+    for (dir, format) in corpus_dirs() {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .map(|entry| entry.unwrap().path())
+            .collect();
+        files.sort();
+        assert!(files.len() >= 5, "{}: only {} corpus files", dir.display(), files.len());
+        for path in files {
+            let bytes = std::fs::read(&path).unwrap();
+            total += 1;
+            let outcome = std::panic::catch_unwind(|| replay(&bytes, format));
+            match outcome {
+                Ok(Ok(())) => {}
+                Ok(Err(message)) => failures.push(format!("{}: {message}", path.display())),
+                Err(_) => failures.push(format!("{}: panicked", path.display())),
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{} of {total} corpus files failed:\n{}", failures.len(), failures.join("\n"));
+}
+
+/// What every fuzz target does with one input (kept in step with fuzz/fuzz_targets/).
+fn replay(bytes: &[u8], format: Format) -> Result<(), String> {
+    for fracture in [None, Some(Fracture::new(1.0, 2.0, 3.0))] {
+        let options = ReadOptions { fracture, ..ReadOptions::default() };
+        if let Ok(pack) = io::read_from(bytes, format, &options) {
+            let mut out = Vec::new();
+            io::write_to(&mut out, &pack, format, &WriteOptions::default()).map_err(|e| format!("write: {e}"))?;
+            let again = io::read_from(&out[..], format, &ReadOptions { fracture: Some(pack.fracture), ..options })
+                .map_err(|e| format!("read back: {e}"))?;
+            if again.centers != pack.centers
+                || again.radii != pack.radii
+                || again.rules != pack.rules
+                || again.fracture != pack.fracture
+            {
+                return Err("read back differs".to_owned());
+            }
+        }
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// LIGGGHTS
+
+/// Steps of the LIGGGHTS run, its time step (s) and the thermo interval.
+const LIGGGHTS_STEPS: u32 = 5000;
+const LIGGGHTS_DT: f64 = 1e-6;
+const LIGGGHTS_THERMO: u32 = 250;
+/// Young's modulus of the grains (Pa): softer than quartz (~7e10) so that a
+/// time step of 1e-6 s is about 8 % of the Rayleigh time of a 0.6 mm grain.
+const LIGGGHTS_YOUNG: f64 = 5e7;
+
+/// The LIGGGHTS input: the pack from `pack.data` (SI units, atom_style
+/// sphere), Hertz contacts, gravity along -z, wall planes at the six box
+/// faces, thermo output of the atom count and the translational and
+/// rotational kinetic energies. `thermo_modify lost ignore` keeps the run
+/// going when atoms leave the box, so the count shows it.
+fn liggghts_input(fracture: &Fracture) -> String {
+    // The box in metres, as the data file writes it (the pack is in mm).
+    let m = |mm: f64| format!("{mm}e-3");
+    let mut walls = String::new();
+    for (axis, side) in ["x", "y", "z"].into_iter().zip(fracture.size()) {
+        for (end, at) in [("lo", "0".to_owned()), ("hi", m(side))] {
+            writeln!(
+                walls,
+                "fix wall_{axis}{end} all wall/gran model hertz tangential history primitive type 1 {axis}plane {at}"
+            )
+            .unwrap();
+        }
+    }
+    format!(
+        "# proppack io test: a valid pack read with read_data must sit still under gravity.
+atom_style sphere
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+processors 1 1 1
+read_data pack.data
+neighbor 1e-4 bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype {LIGGGHTS_YOUNG:e}
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep {LIGGGHTS_DT:e}
+fix gravity all gravity 9.81 vector 0.0 0.0 -1.0
+{walls}fix integrate all nve/sphere
+compute rke all erotate/sphere
+thermo_style custom step atoms ke c_rke
+thermo_modify lost ignore norm no
+thermo {LIGGGHTS_THERMO}
+run {LIGGGHTS_STEPS}
+"
+    )
+}
+
+/// Rows `step atoms ke rke` of the thermo table in LIGGGHTS's output.
+fn thermo_rows(log: &str) -> Vec<[f64; 4]> {
+    let mut rows = Vec::new();
+    let mut in_table = false;
+    for line in log.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        if words.first() == Some(&"Step") {
+            in_table = true;
+            continue;
+        }
+        if in_table {
+            let values: Vec<f64> = words.iter().filter_map(|w| w.parse().ok()).collect();
+            if values.len() == 4 && words.len() == 4 {
+                rows.push([values[0], values[1], values[2], values[3]]);
+            } else {
+                in_table = false;
+            }
+        }
+    }
+    rows
+}
+
+/// A pack written by proppack starts a LIGGGHTS run at rest: `read_data`
+/// takes the file as written (atom_style sphere, SI units), no particle is
+/// lost, and the kinetic energy stays tiny.
+///
+/// The energy scale is `N m g d`, the energy of every grain dropping by one
+/// diameter. Touching spheres carry no force at zero overlap, so a soft-
+/// contact code lets the pack settle a little until its Hertz contacts
+/// carry the weight (overlaps δ ~ (m g / (E √R))^(2/3), a few 1e-4 d here);
+/// that releases about 4e-4 N m g d of kinetic energy at E = 5e7 Pa, which
+/// damping then removes. The thresholds: the largest kinetic energy stays
+/// below 1e-2 N m g d (a single overlap of 1 % of d stores about 0.07 N m g
+/// d at this stiffness; a unit or radius/diameter mistake gives far more),
+/// and at the end (5 ms) the pack is at rest: below 1e-4 N m g d, less
+/// than one grain in free fall over the run (1.3e-3 N m g d for 156 grains).
+/// Measured with LIGGGHTS 3.8.0 (Debian): max 4.6e-4, final 3e-7 N m g d;
+/// the same file with diameters 0.5 % larger gives max 1.2 and final 0.04,
+/// 2 % smaller max 0.07 and final 0.06, halved max and final 0.03.
+#[test]
+fn liggghts_reads_a_pack_that_stays_at_rest() {
+    let required = std::env::var("PROPPACK_REQUIRE_LIGGGHTS").is_ok_and(|v| v == "1");
+    // Looked up on PATH rather than probed: a bare `liggghts` run would leave a log.liggghts behind.
+    let on_path = std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("liggghts").is_file()));
+    if !on_path {
+        assert!(!required, "PROPPACK_REQUIRE_LIGGGHTS=1 but `liggghts` is not on PATH (apt-get install -y liggghts)");
+        eprintln!(
+            "SKIPPED liggghts_reads_a_pack_that_stays_at_rest: `liggghts` is not on PATH (apt-get install -y liggghts)"
+        );
+        return;
+    }
+    let pack = small_pack();
+    let dir = tempfile::tempdir().unwrap();
+    io::write(&dir.path().join("pack.data"), &pack).unwrap();
+    std::fs::write(dir.path().join("in.settle"), liggghts_input(&pack.fracture)).unwrap();
+    let output = Command::new("liggghts")
+        .args(["-in", "in.settle", "-log", "log.settle"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&output.stdout).into_owned() + &String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "liggghts failed ({}):\n{log}", output.status);
+    let rows = thermo_rows(&log);
+    assert_eq!(rows.len(), (LIGGGHTS_STEPS / LIGGGHTS_THERMO + 1) as usize, "thermo table not found:\n{log}");
+
+    // N m g d, with the data file's density (kg/m^3) and lengths in metres.
+    let scale: f64 = pack
+        .radii
+        .iter()
+        .map(|&r_mm| {
+            let r = r_mm * 1e-3;
+            io::DEFAULT_DENSITY * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * 9.81 * 2.0 * r
+        })
+        .sum();
+    let kinetic = |row: &[f64; 4]| row[2] + row[3];
+    let max_ke = rows.iter().map(kinetic).fold(0.0, f64::max);
+    let final_ke = kinetic(rows.last().unwrap());
+    eprintln!(
+        "LIGGGHTS: {} spheres, {LIGGGHTS_STEPS} steps of {LIGGGHTS_DT:e} s, N m g d = {scale:.3e} J; \
+         kinetic energy: max {max_ke:.3e} J ({:.2e} N m g d), final {final_ke:.3e} J ({:.2e} N m g d)",
+        pack.len(),
+        max_ke / scale,
+        final_ke / scale
+    );
+    for row in &rows {
+        assert_eq!(row[1], pack.len() as f64, "step {}: particles lost:\n{log}", row[0]);
+    }
+    assert!(
+        max_ke < 1e-2 * scale,
+        "kinetic energy reached {max_ke:e} J, not tiny next to N m g d = {scale:e} J:\n{log}"
+    );
+    assert!(final_ke < 1e-4 * scale, "final kinetic energy {final_ke:e} J: the pack is not at rest:\n{log}");
+}

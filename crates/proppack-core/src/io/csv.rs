@@ -1,0 +1,230 @@
+//! CSV: a header `x,y,z,r,rule`, then one sphere a line.
+
+use std::io::{BufRead, Write};
+
+use super::{Lines, Num, Spheres, check_radius, check_writable, parse_error, parse_real, parse_rule, write_error};
+use crate::error::Error;
+use crate::math::point;
+use crate::pack::{Packing, Rule};
+use crate::scene::Fracture;
+
+/// Writes a pack as CSV: a header `x,y,z,r,rule`, then one line a sphere
+/// with the rule's name ([`Rule::name`]). Numbers are shortest round-trip
+/// decimals. CSV holds no box: give it to [`read_csv`].
+///
+/// # Errors
+/// [`Error::File`] (path `<output>`) for a failed write, [`Error::InvalidSphere`]
+/// or [`Error::LengthMismatch`] for a pack that could not be read back.
+///
+/// # Example
+/// ```
+/// use proppack_core::{io, math::point, Fracture, Packing};
+/// let pack = Packing::from_arrays(Fracture::new(1.0, 1.0, 1.0), vec![point(0.5, 0.5, 0.25)], vec![0.25])?;
+/// let mut out = Vec::new();
+/// io::write_csv(&mut out, &pack)?;
+/// assert_eq!(String::from_utf8(out).unwrap(), "x,y,z,r,rule\n0.5,0.5,0.25,0.25,imported\n");
+/// # Ok::<(), proppack_core::Error>(())
+/// ```
+pub fn write_csv(out: &mut impl Write, pack: &Packing) -> Result<(), Error> {
+    check_writable(pack)?;
+    let result = (|| {
+        out.write_all(b"x,y,z,r,rule\n")?;
+        for ((c, &r), rule) in pack.centers.iter().zip(&pack.radii).zip(&pack.rules) {
+            writeln!(out, "{},{},{},{},{}", Num(c.x), Num(c.y), Num(c.z), Num(r), rule.name())?;
+        }
+        Ok(())
+    })();
+    result.map_err(|e| write_error(&e))
+}
+
+/// The columns a CSV header names.
+struct Columns {
+    x: usize,
+    y: usize,
+    z: usize,
+    /// The size column and whether it holds diameters.
+    size: (usize, bool),
+    rule: Option<usize>,
+    /// Number of fields a data line must have at least.
+    needed: usize,
+}
+
+impl Columns {
+    fn from_header(header: &str, line: usize) -> Result<Columns, Error> {
+        let names: Vec<String> = header.split(',').map(|f| unquote(f).to_ascii_lowercase()).collect();
+        let find = |wanted: &[&str]| -> Result<Option<usize>, Error> {
+            let mut found = None;
+            for (i, name) in names.iter().enumerate() {
+                if wanted.contains(&name.as_str()) {
+                    if let Some(j) = found {
+                        return Err(parse_error(
+                            line,
+                            format!("header: columns {} and {} both give '{}'", j + 1, i + 1, wanted[0]),
+                        ));
+                    }
+                    found = Some(i);
+                }
+            }
+            Ok(found)
+        };
+        let need = |wanted: &[&str]| -> Result<usize, Error> {
+            find(wanted)?.ok_or_else(|| {
+                parse_error(
+                    line,
+                    format!("header: no column '{}' (the header is '{header}', expected x,y,z,r)", wanted[0]),
+                )
+            })
+        };
+        let (x, y, z) = (need(&["x"])?, need(&["y"])?, need(&["z"])?);
+        let size = match (find(&["r", "radius"])?, find(&["d", "diameter"])?) {
+            (Some(r), _) => (r, false),
+            (None, Some(d)) => (d, true),
+            (None, None) => {
+                return Err(parse_error(
+                    line,
+                    format!("header: no column 'r' (or 'radius', 'd', 'diameter'); the header is '{header}'"),
+                ));
+            }
+        };
+        let rule = find(&["rule"])?;
+        let needed = 1 + [x, y, z, size.0, rule.unwrap_or(0)].into_iter().max().unwrap_or(0);
+        Ok(Columns { x, y, z, size, rule, needed })
+    }
+}
+
+/// A field without surrounding blanks and double quotes.
+fn unquote(field: &str) -> &str {
+    let f = field.trim();
+    f.strip_prefix('"').and_then(|f| f.strip_suffix('"')).map_or(f, str::trim)
+}
+
+/// Reads a CSV pack.
+///
+/// The first line that is neither blank nor a `#` comment is the header;
+/// columns are found by name, in any order, case-insensitively: `x`, `y`,
+/// `z`, a size `r` or `radius` (or `d` / `diameter`, halved), and an
+/// optional `rule` (name or code; [`Rule::Imported`] without it). Other
+/// columns are ignored, and so are blank and `#` lines.
+///
+/// CSV stores no box: `fracture` gives it, and `None` infers it as
+/// `[0, max(x + r)] x [0, max(y + r)] x [0, max(z + r)]`.
+///
+/// # Errors
+/// [`Error::Parse`] (path `<input>`, 1-based line) for an empty input, a
+/// header without the needed columns, a line with too few fields, a field
+/// that is not a finite number, a size that is not positive, an unknown
+/// rule; [`Error::File`] for a failed read; the errors of
+/// [`Packing::from_arrays`] for an unusable box.
+///
+/// # Example
+/// ```
+/// use proppack_core::{io, Fracture, Rule};
+/// let text = "id,radius,z,y,x,rule\n7,0.5,0.5,0.5,0.5,corner\n";
+/// let pack = io::read_csv(text.as_bytes(), None)?;
+/// assert_eq!(pack.rules, [Rule::Corner]);
+/// assert_eq!(pack.fracture, Fracture::new(1.0, 1.0, 1.0));
+/// let err = io::read_csv("x,y,z,r\n1,2\n".as_bytes(), None).unwrap_err();
+/// assert_eq!(err.to_string(), "<input>:2: line has 2 fields, the header needs 4 (column z is missing)");
+/// # Ok::<(), proppack_core::Error>(())
+/// ```
+pub fn read_csv(input: impl BufRead, fracture: Option<Fracture>) -> Result<Packing, Error> {
+    let mut lines = Lines::new(input);
+    let columns = loop {
+        match lines.next_line()? {
+            None => return Err(parse_error(lines.number.max(1), "empty file: expected a header line 'x,y,z,r'")),
+            Some((_, l)) if is_skipped(l) => {}
+            Some((line, l)) => break Columns::from_header(l, line)?,
+        }
+    };
+    let mut spheres = Spheres::default();
+    while let Some((line, text)) = lines.next_line()? {
+        if is_skipped(text) {
+            continue;
+        }
+        let fields: Vec<&str> = text.split(',').map(unquote).collect();
+        if fields.len() < columns.needed {
+            let missing = [("x", columns.x), ("y", columns.y), ("z", columns.z), (size_name(&columns), columns.size.0)]
+                .into_iter()
+                .chain(columns.rule.map(|i| ("rule", i)))
+                .filter(|&(_, i)| i >= fields.len())
+                .min_by_key(|&(_, i)| i)
+                .map_or("", |(name, _)| name);
+            return Err(parse_error(
+                line,
+                format!(
+                    "line has {} fields, the header needs {} (column {missing} is missing)",
+                    fields.len(),
+                    columns.needed
+                ),
+            ));
+        }
+        let x = parse_real(fields[columns.x], line, "x")?;
+        let y = parse_real(fields[columns.y], line, "y")?;
+        let z = parse_real(fields[columns.z], line, "z")?;
+        let token = fields[columns.size.0];
+        let name = size_name(&columns);
+        let size = check_radius(parse_real(token, line, name)?, token, line, name)?;
+        let r = if columns.size.1 { size / 2.0 } else { size };
+        let r = check_radius(r, token, line, name)?;
+        let rule = match columns.rule {
+            Some(i) => parse_rule(fields[i], line, "rule")?,
+            None => Rule::Imported,
+        };
+        spheres.push(point(x, y, z), r, rule);
+    }
+    spheres.into_packing(fracture, None, lines.number)
+}
+
+fn size_name(columns: &Columns) -> &'static str {
+    if columns.size.1 { "d" } else { "r" }
+}
+
+fn is_skipped(line: &str) -> bool {
+    let t = line.trim();
+    t.is_empty() || t.starts_with('#')
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(text: &str) -> String {
+        read_csv(text.as_bytes(), Some(Fracture::new(1.0, 1.0, 1.0))).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn hostile_lines_name_line_and_column() {
+        assert_eq!(err(""), "<input>:1: empty file: expected a header line 'x,y,z,r'");
+        assert_eq!(err("\n# c\n"), "<input>:2: empty file: expected a header line 'x,y,z,r'");
+        assert!(err("x,y,r\n").starts_with("<input>:1: header: no column 'z'"));
+        assert!(err("x,y,z\n").starts_with("<input>:1: header: no column 'r'"));
+        assert_eq!(err("x,y,z,r,X\n"), "<input>:1: header: columns 1 and 5 both give 'x'");
+        assert_eq!(err("x,y,z,r\n0,0,0,1\n1,1,abc,1\n"), "<input>:3: column z: 'abc' is not a number");
+        assert_eq!(err("x,y,z,r\nNaN,0,0,1\n"), "<input>:2: column x: 'NaN' is not a finite number");
+        assert_eq!(err("x,y,z,r\n0,inf,0,1\n"), "<input>:2: column y: 'inf' is not a finite number");
+        assert_eq!(err("x,y,z,r\n0,0,0,-1\n"), "<input>:2: column r: '-1' is not a positive size");
+        assert_eq!(err("x,y,z,d\n0,0,0,0\n"), "<input>:2: column d: '0' is not a positive size");
+        assert_eq!(err("x,y,z,d\n0,0,0,5e-324\n"), "<input>:2: column d: '5e-324' is not a positive size");
+        assert!(err("x,y,z,r,rule\n0,0,0,1,bogus\n").starts_with("<input>:2: column rule: 'bogus' is not a rule"));
+        assert_eq!(err("r,x,y,z\n1,2,3\n"), "<input>:2: line has 3 fields, the header needs 4 (column z is missing)");
+        assert!(err("x,y,z,r\n0,0,0,1\n0,0").starts_with("<input>:3: line has 2 fields"));
+    }
+
+    #[test]
+    fn no_spheres_and_no_box_is_an_error() {
+        let e = read_csv("x,y,z,r\n".as_bytes(), None).unwrap_err().to_string();
+        assert!(e.starts_with("<input>:1: the file holds no sphere and no box"), "{e}");
+        let pack = read_csv("x,y,z,r\n".as_bytes(), Some(Fracture::new(1.0, 2.0, 3.0))).unwrap();
+        assert!(pack.is_empty());
+    }
+
+    #[test]
+    fn quotes_blanks_diameters_and_extra_columns() {
+        let text = "# made by hand\r\n\"X\", \"Y\" ,Z,diameter,mass\r\n\r\n1,2,3,2,9\r\n";
+        let pack = read_csv(text.as_bytes(), None).unwrap();
+        assert_eq!(pack.centers, [point(1.0, 2.0, 3.0)]);
+        assert_eq!(pack.radii, [1.0]);
+        assert_eq!(pack.rules, [Rule::Imported]);
+        assert_eq!(pack.fracture, Fracture::new(2.0, 3.0, 4.0));
+    }
+}

@@ -1,0 +1,538 @@
+//! VTK XML PolyData (`.vtp`), ASCII: points, point data `radius` and
+//! `rule`, one vertex cell a point, and the box as field data.
+
+use std::io::{BufRead, Write};
+
+use quick_xml::Reader;
+use quick_xml::events::{BytesStart, Event};
+
+use super::{
+    INPUT, Num, Spheres, check_radius, check_side, check_writable, io_error, parse_error, parse_real, parse_rule,
+    write_error,
+};
+use crate::error::Error;
+use crate::math::{Real, point};
+use crate::pack::{Packing, Rule};
+use crate::scene::Fracture;
+
+/// Writes a pack as ASCII VTK XML PolyData: the centres as `Points`, point
+/// data `radius` (Float64) and `rule` (Int32, the codes of [`Rule`]), one
+/// vertex cell a sphere (`Verts`, so that ParaView shows the points), and
+/// the box as field data `box` = `[width, height, length]`. Numbers are
+/// shortest round-trip decimals, so [`read_vtp`] gives the pack back
+/// exactly. See the [module docs](super) for showing spheres in ParaView.
+///
+/// # Errors
+/// [`Error::File`] (path `<output>`) for a failed write, [`Error::InvalidSphere`]
+/// or [`Error::LengthMismatch`] for a pack that could not be read back.
+///
+/// # Example
+/// ```
+/// use proppack_core::{io, math::point, Fracture, Packing};
+/// let pack = Packing::from_arrays(Fracture::new(1.0, 1.0, 1.0), vec![point(0.5, 0.5, 0.5)], vec![0.5])?;
+/// let mut out = Vec::new();
+/// io::write_vtp(&mut out, &pack)?;
+/// let text = String::from_utf8(out).unwrap();
+/// assert!(text.contains(r#"<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian""#));
+/// assert!(text.contains(r#"<Piece NumberOfPoints="1" NumberOfVerts="1""#));
+/// # Ok::<(), proppack_core::Error>(())
+/// ```
+pub fn write_vtp(out: &mut impl Write, pack: &Packing) -> Result<(), Error> {
+    check_writable(pack)?;
+    let n = pack.len();
+    let f = &pack.fracture;
+    let codes: Vec<String> = Rule::ALL.iter().map(|r| format!("{} {}", *r as u8, r.name())).collect();
+    let result = (|| {
+        writeln!(out, r#"<?xml version="1.0"?>"#)?;
+        writeln!(out, "<!-- written by proppack: {n} spheres; rule codes: {} -->", codes.join(", "))?;
+        writeln!(out, r#"<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#)?;
+        writeln!(out, "  <PolyData>")?;
+        writeln!(out, "    <FieldData>")?;
+        writeln!(out, r#"      <DataArray type="Float64" Name="box" NumberOfTuples="3" format="ascii">"#)?;
+        writeln!(out, "        {} {} {}", Num(f.width), Num(f.height), Num(f.length))?;
+        writeln!(out, "      </DataArray>")?;
+        writeln!(out, "    </FieldData>")?;
+        writeln!(
+            out,
+            r#"    <Piece NumberOfPoints="{n}" NumberOfVerts="{n}" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="0">"#
+        )?;
+        writeln!(out, r#"      <PointData Scalars="radius">"#)?;
+        writeln!(out, r#"        <DataArray type="Float64" Name="radius" format="ascii">"#)?;
+        for &r in &pack.radii {
+            writeln!(out, "{}", Num(r))?;
+        }
+        writeln!(out, "        </DataArray>")?;
+        writeln!(out, r#"        <DataArray type="Int32" Name="rule" format="ascii">"#)?;
+        for &rule in &pack.rules {
+            writeln!(out, "{}", rule as u8)?;
+        }
+        writeln!(out, "        </DataArray>")?;
+        writeln!(out, "      </PointData>")?;
+        writeln!(out, "      <Points>")?;
+        writeln!(out, r#"        <DataArray type="Float64" Name="Points" NumberOfComponents="3" format="ascii">"#)?;
+        for c in &pack.centers {
+            writeln!(out, "{} {} {}", Num(c.x), Num(c.y), Num(c.z))?;
+        }
+        writeln!(out, "        </DataArray>")?;
+        writeln!(out, "      </Points>")?;
+        writeln!(out, "      <Verts>")?;
+        writeln!(out, r#"        <DataArray type="Int64" Name="connectivity" format="ascii">"#)?;
+        write_counting(out, 0, n)?;
+        writeln!(out, "        </DataArray>")?;
+        writeln!(out, r#"        <DataArray type="Int64" Name="offsets" format="ascii">"#)?;
+        write_counting(out, 1, n)?;
+        writeln!(out, "        </DataArray>")?;
+        writeln!(out, "      </Verts>")?;
+        writeln!(out, "    </Piece>")?;
+        writeln!(out, "  </PolyData>")?;
+        writeln!(out, "</VTKFile>")
+    })();
+    result.map_err(|e| write_error(&e))
+}
+
+/// Writes `first, first + 1, ...` (`n` numbers), 16 a line.
+fn write_counting(out: &mut impl Write, first: usize, n: usize) -> std::io::Result<()> {
+    for i in 0..n {
+        let sep = if i % 16 == 15 || i + 1 == n { "\n" } else { " " };
+        write!(out, "{}{sep}", first + i)?;
+    }
+    Ok(())
+}
+
+/// What a `DataArray` holds, from where it sits and its name.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Role {
+    Points,
+    Radius,
+    Diameter,
+    Rule,
+    Box,
+    /// Anything else: skipped.
+    Other,
+}
+
+impl Role {
+    fn label(self) -> &'static str {
+        match self {
+            Role::Points => "Points",
+            Role::Radius => "radius",
+            Role::Diameter => "diameter",
+            Role::Rule => "rule",
+            Role::Box => "box",
+            Role::Other => "other",
+        }
+    }
+}
+
+/// The data array being read.
+struct Array {
+    role: Role,
+    line: usize,
+    count: usize,
+}
+
+/// Line numbers of byte offsets in the document.
+struct Source {
+    /// Offsets of the document's `\n`s.
+    newlines: Vec<usize>,
+}
+
+impl Source {
+    fn new(text: &str) -> Self {
+        Self { newlines: text.bytes().enumerate().filter(|&(_, b)| b == b'\n').map(|(i, _)| i).collect() }
+    }
+
+    /// 1-based line of a byte offset.
+    fn line(&self, offset: usize) -> usize {
+        1 + self.newlines.partition_point(|&i| i < offset)
+    }
+}
+
+/// The value of attribute `name` of a tag, if present.
+fn attribute(tag: &BytesStart<'_>, name: &str, src: &Source, offset: usize) -> Result<Option<String>, Error> {
+    for attr in tag.attributes() {
+        let attr = attr.map_err(|e| parse_error(src.line(offset), format!("malformed XML attribute: {e}")))?;
+        if attr.key.local_name().as_ref() == name.as_bytes() {
+            let value = attr
+                .normalized_value(quick_xml::XmlVersion::default())
+                .map_err(|e| parse_error(src.line(offset), format!("malformed XML attribute {name}: {e}")))?;
+            return Ok(Some(value.into_owned()));
+        }
+    }
+    Ok(None)
+}
+
+/// Everything read so far.
+#[derive(Default)]
+struct State {
+    stack: Vec<String>,
+    seen_root: bool,
+    pieces: usize,
+    count: usize,
+    count_line: usize,
+    coordinates: Vec<Real>,
+    sizes: Vec<Real>,
+    size_is_diameter: bool,
+    rules: Vec<Rule>,
+    box_values: Vec<Real>,
+    box_line: usize,
+    found: Vec<Role>,
+    array: Option<Array>,
+}
+
+impl State {
+    fn open(&mut self, tag: &BytesStart<'_>, src: &Source, offset: usize) -> Result<(), Error> {
+        let line = src.line(offset);
+        let name = String::from_utf8_lossy(tag.local_name().as_ref()).into_owned();
+        match name.as_str() {
+            "VTKFile" => {
+                if !self.stack.is_empty() || self.seen_root {
+                    return Err(parse_error(line, "a nested or second <VTKFile>"));
+                }
+                self.seen_root = true;
+                let kind = attribute(tag, "type", src, offset)?.unwrap_or_default();
+                if kind != "PolyData" {
+                    return Err(parse_error(line, format!("VTKFile type '{kind}' is not 'PolyData' (a .vtp file)")));
+                }
+            }
+            _ if !self.seen_root => {
+                return Err(parse_error(line, format!("<{name}> before <VTKFile>: not a VTK XML file")));
+            }
+            "AppendedData" => {
+                return Err(parse_error(
+                    line,
+                    "appended (binary) data is not supported; save the file as ASCII (ParaView: Data Mode = Ascii)",
+                ));
+            }
+            "Piece" if self.parent() == Some("PolyData") => {
+                self.pieces += 1;
+                if self.pieces > 1 {
+                    return Err(parse_error(line, "more than one <Piece> is not supported"));
+                }
+                let n = attribute(tag, "NumberOfPoints", src, offset)?
+                    .ok_or_else(|| parse_error(line, "<Piece> has no NumberOfPoints"))?;
+                self.count = n
+                    .trim()
+                    .parse::<usize>()
+                    .map_err(|_| parse_error(line, format!("NumberOfPoints '{n}' is not a non-negative integer")))?;
+                self.count_line = line;
+                let reserve = self.count.min(super::PREALLOCATE_LIMIT);
+                self.coordinates.reserve(3 * reserve);
+                self.sizes.reserve(reserve);
+                self.rules.reserve(reserve);
+            }
+            "DataArray" => self.open_array(tag, src, offset, line)?,
+            _ => {}
+        }
+        self.stack.push(name);
+        Ok(())
+    }
+
+    fn parent(&self) -> Option<&str> {
+        self.stack.last().map(String::as_str)
+    }
+
+    fn open_array(&mut self, tag: &BytesStart<'_>, src: &Source, offset: usize, line: usize) -> Result<(), Error> {
+        let array_name = attribute(tag, "Name", src, offset)?.unwrap_or_default();
+        let role = match (self.parent(), array_name.to_ascii_lowercase().as_str()) {
+            (Some("Points"), _) => Role::Points,
+            (Some("PointData"), "radius" | "radii") => Role::Radius,
+            (Some("PointData"), "diameter") => Role::Diameter,
+            (Some("PointData"), "rule") => Role::Rule,
+            (Some("FieldData"), "box") => Role::Box,
+            _ => Role::Other,
+        };
+        if role != Role::Other {
+            if matches!(role, Role::Points | Role::Radius | Role::Diameter | Role::Rule) && self.pieces == 0 {
+                return Err(parse_error(line, "point data outside a <Piece>"));
+            }
+            if self.found.contains(&role) || (role == Role::Diameter && self.found.contains(&Role::Radius)) {
+                // A radius array wins over any diameter array; further diameters are skipped.
+                if matches!(role, Role::Diameter) {
+                    self.array = Some(Array { role: Role::Other, line, count: 0 });
+                    return Ok(());
+                }
+                return Err(parse_error(line, format!("a second DataArray '{}'", role.label())));
+            }
+            if role == Role::Radius && self.found.contains(&Role::Diameter) {
+                self.sizes.clear();
+                self.found.retain(|&r| r != Role::Diameter);
+            }
+            let format = attribute(tag, "format", src, offset)?.unwrap_or_else(|| "ascii".to_owned());
+            if format != "ascii" {
+                return Err(parse_error(
+                    line,
+                    format!(
+                        "DataArray '{array_name}' is in format '{format}'; only ascii is supported (ParaView: Data Mode = Ascii)"
+                    ),
+                ));
+            }
+            let components = attribute(tag, "NumberOfComponents", src, offset)?.unwrap_or_else(|| "1".to_owned());
+            let expected = if role == Role::Points { "3" } else { "1" };
+            if components.trim() != expected {
+                return Err(parse_error(
+                    line,
+                    format!("DataArray '{array_name}' has NumberOfComponents '{components}', expected {expected}"),
+                ));
+            }
+            self.found.push(role);
+            self.size_is_diameter |= role == Role::Diameter;
+            if role == Role::Radius {
+                self.size_is_diameter = false;
+            }
+            if role == Role::Box {
+                self.box_line = line;
+                self.box_values.clear();
+            }
+        }
+        self.array = Some(Array { role, line, count: 0 });
+        Ok(())
+    }
+
+    /// Numbers of the current array, from a text node starting at `offset`.
+    fn values(&mut self, chunk: &str, src: &Source, offset: usize) -> Result<(), Error> {
+        let Some(array) = self.array.as_mut() else {
+            return Ok(());
+        };
+        if array.role == Role::Other {
+            return Ok(());
+        }
+        let role = array.role;
+        let mut rest = chunk;
+        while let Some(start) = rest.find(|c: char| !c.is_ascii_whitespace()) {
+            let token_end = rest[start..].find(|c: char| c.is_ascii_whitespace()).map_or(rest.len(), |e| start + e);
+            let token = &rest[start..token_end];
+            let token_offset = offset + (chunk.len() - rest.len()) + start;
+            let line = || src.line(token_offset);
+            let index = array.count;
+            array.count += 1;
+            let limit = match role {
+                Role::Points => 3 * self.count,
+                Role::Box => 3,
+                _ => self.count,
+            };
+            if index >= limit {
+                let what = if role == Role::Box {
+                    "3 values (width height length)".to_owned()
+                } else {
+                    format!("{limit} values (NumberOfPoints {})", self.count)
+                };
+                return Err(parse_error(line(), format!("DataArray '{}' has more than {what}", role.label())));
+            }
+            match role {
+                Role::Points => {
+                    let column = ["x", "y", "z"][index % 3];
+                    self.coordinates.push(parse_real(token, line(), column)?);
+                }
+                Role::Radius | Role::Diameter => {
+                    let name = role.label();
+                    self.sizes.push(check_radius(parse_real(token, line(), name)?, token, line(), name)?);
+                }
+                Role::Rule => self.rules.push(parse_rule(token, line(), "rule")?),
+                Role::Box => {
+                    let name = ["width", "height", "length"][index];
+                    self.box_values.push(check_side(parse_real(token, line(), name)?, token, line(), name)?);
+                }
+                Role::Other => {}
+            }
+            rest = &rest[token_end..];
+        }
+        Ok(())
+    }
+
+    fn close(&mut self, name: &[u8], line: usize) -> Result<(), Error> {
+        self.stack.pop();
+        if name != b"DataArray" {
+            return Ok(());
+        }
+        let Some(array) = self.array.take() else {
+            return Ok(());
+        };
+        let expected = match array.role {
+            Role::Points => 3 * self.count,
+            Role::Box => 3,
+            Role::Other => return Ok(()),
+            _ => self.count,
+        };
+        if array.count != expected {
+            return Err(parse_error(
+                line,
+                format!(
+                    "DataArray '{}' (line {}) has {} values, expected {expected}",
+                    array.role.label(),
+                    array.line,
+                    array.count
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Reads an ASCII VTK XML PolyData file: the points, a point-data array
+/// `radius` (or `diameter`, halved), an optional point-data `rule` (codes;
+/// [`Rule::Imported`] without it), and the box from field data `box` (as
+/// [`write_vtp`] writes it). Other arrays, cells and attributes are ignored.
+/// Binary and appended data are refused with a clear error.
+///
+/// `fracture` overrides the file's box; with `None` and no `box` array, the
+/// box is inferred (see the [module docs](super)).
+///
+/// # Errors
+/// [`Error::Parse`] (path `<input>`, 1-based line) for malformed XML, a file
+/// that is not PolyData, a missing `Piece`, `Points` or `radius`, arrays of
+/// the wrong length, values that are not finite numbers, radii that are not
+/// positive, unknown rule codes or a truncated file; [`Error::File`] for a
+/// failed read.
+///
+/// # Example
+/// ```
+/// use proppack_core::{io, Fracture};
+/// let text = r#"<VTKFile type="PolyData"><PolyData><Piece NumberOfPoints="1">
+///   <PointData><DataArray type="Float32" Name="radius" format="ascii">0.5</DataArray></PointData>
+///   <Points><DataArray type="Float32" NumberOfComponents="3" format="ascii">0.5 0.5 0.5</DataArray></Points>
+/// </Piece></PolyData></VTKFile>"#;
+/// let pack = io::read_vtp(text.as_bytes(), None)?;
+/// assert_eq!(pack.fracture, Fracture::new(1.0, 1.0, 1.0)); // no box stored: inferred
+/// assert_eq!(pack.radii, [0.5]);
+/// # Ok::<(), proppack_core::Error>(())
+/// ```
+pub fn read_vtp(mut input: impl BufRead, fracture: Option<Fracture>) -> Result<Packing, Error> {
+    let mut bytes = Vec::new();
+    input.read_to_end(&mut bytes).map_err(|e| io_error(INPUT, &e))?;
+    let text = match std::str::from_utf8(&bytes) {
+        Ok(t) => t,
+        Err(e) => {
+            #[allow(clippy::naive_bytecount, reason = "once, for an error message")]
+            let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
+            return Err(parse_error(line, "not valid UTF-8 text"));
+        }
+    };
+    if text.trim().is_empty() {
+        return Err(parse_error(1, "empty file: expected a VTK XML PolyData file"));
+    }
+    let src = Source::new(text);
+    let mut reader = Reader::from_str(text);
+    let mut state = State::default();
+    loop {
+        let before = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
+        let event = reader.read_event().map_err(|e| {
+            let at = usize::try_from(reader.error_position()).unwrap_or(usize::MAX);
+            parse_error(src.line(at), format!("malformed XML: {e}"))
+        })?;
+        let after = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
+        match event {
+            Event::Start(tag) => state.open(&tag, &src, before)?,
+            Event::Empty(tag) => {
+                state.open(&tag, &src, before)?;
+                state.close(tag.local_name().as_ref(), src.line(before))?;
+            }
+            Event::End(tag) => state.close(tag.local_name().as_ref(), src.line(before))?,
+            Event::Text(chunk) => {
+                let chunk =
+                    std::str::from_utf8(&chunk).map_err(|_| parse_error(src.line(before), "not valid UTF-8 text"))?;
+                // Text events are slices of `text` ending where the reader stands.
+                state.values(chunk, &src, after.saturating_sub(chunk.len()))?;
+            }
+            Event::CData(_) | Event::GeneralRef(_) if state.array.as_ref().is_some_and(|a| a.role != Role::Other) => {
+                return Err(parse_error(src.line(before), "CDATA or an entity inside a DataArray is not supported"));
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    let last_line = src.line(text.trim_end().len());
+    if let Some(open) = state.stack.last() {
+        return Err(parse_error(last_line, format!("the file ends inside <{open}> (truncated?)")));
+    }
+    if !state.seen_root {
+        return Err(parse_error(last_line, "no <VTKFile> element: not a VTK XML file"));
+    }
+    if state.pieces == 0 {
+        return Err(parse_error(last_line, "no <Piece> in the PolyData"));
+    }
+    let line = state.count_line;
+    if state.count > 0 {
+        if !state.found.contains(&Role::Points) {
+            return Err(parse_error(line, "the Piece has no <Points> array"));
+        }
+        if !state.found.contains(&Role::Radius) && !state.found.contains(&Role::Diameter) {
+            return Err(parse_error(line, "the Piece has no point-data array 'radius' (or 'diameter')"));
+        }
+    }
+    let stored = if state.found.contains(&Role::Box) {
+        Some(Fracture::new(state.box_values[0], state.box_values[1], state.box_values[2]))
+    } else {
+        None
+    };
+    let mut spheres = Spheres::with_capacity(state.count);
+    let has_rules = state.found.contains(&Role::Rule);
+    for (i, c) in state.coordinates.chunks_exact(3).enumerate() {
+        let size = state.sizes[i];
+        let r = if state.size_is_diameter { size / 2.0 } else { size };
+        let r = check_radius(r, &Num(size).to_string(), line, "diameter")?;
+        let rule = if has_rules { state.rules[i] } else { Rule::Imported };
+        spheres.push(point(c[0], c[1], c[2]), r, rule);
+    }
+    spheres.into_packing(fracture, stored, last_line)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc(piece: &str) -> String {
+        format!("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\">\n<PolyData>\n{piece}\n</PolyData>\n</VTKFile>\n")
+    }
+
+    fn err(text: &str) -> String {
+        read_vtp(text.as_bytes(), None).unwrap_err().to_string()
+    }
+
+    const RADIUS: &str = "<PointData><DataArray Name=\"radius\" format=\"ascii\">1 1</DataArray></PointData>";
+
+    #[test]
+    fn hostile_documents() {
+        assert_eq!(err(""), "<input>:1: empty file: expected a VTK XML PolyData file");
+        assert!(err("hello").starts_with("<input>:1: no <VTKFile> element"));
+        assert!(err("<VTKFile type=\"UnstructuredGrid\">").contains("is not 'PolyData'"));
+        assert!(
+            err("<VTKFile type=\"PolyData\"><PolyData><Piece NumberOfPoints=\"2\">")
+                .contains("the file ends inside <Piece>")
+        );
+        assert!(err("<VTKFile type=\"PolyData\"><PolyData></Piece>").starts_with("<input>:1: malformed XML"));
+        assert!(err(&doc("<Piece NumberOfPoints=\"-1\"></Piece>")).starts_with("<input>:4: NumberOfPoints '-1'"));
+        let points = |values: &str| {
+            format!(
+                "<Piece NumberOfPoints=\"2\">\n{RADIUS}\n<Points><DataArray NumberOfComponents=\"3\" format=\"ascii\">\n{values}\n</DataArray></Points></Piece>"
+            )
+        };
+        assert_eq!(err(&doc(&points("1 1 1\n3 1 abc"))), "<input>:8: column z: 'abc' is not a number");
+        assert_eq!(err(&doc(&points("1 1 1\n3 NaN 1"))), "<input>:8: column y: 'NaN' is not a finite number");
+        assert_eq!(err(&doc(&points("1 1 1\n3 1"))), "<input>:9: DataArray 'Points' (line 6) has 5 values, expected 6");
+        assert!(
+            err(&doc(&points("1 1 1 3 1 1 9"))).starts_with("<input>:7: DataArray 'Points' has more than 6 values")
+        );
+        let no_radius = "<Piece NumberOfPoints=\"1\"><Points><DataArray NumberOfComponents=\"3\">0 0 0</DataArray></Points></Piece>";
+        assert!(err(&doc(no_radius)).contains("no point-data array 'radius'"));
+        let binary = "<Piece NumberOfPoints=\"1\"><PointData><DataArray Name=\"radius\" format=\"binary\">AAAA</DataArray></PointData></Piece>";
+        assert!(err(&doc(binary)).contains("only ascii is supported"));
+        let negative =
+            "<Piece NumberOfPoints=\"1\"><PointData><DataArray Name=\"radius\">-2</DataArray></PointData></Piece>";
+        assert_eq!(err(&doc(negative)), "<input>:4: column radius: '-2' is not a positive size");
+        let huge = "<Piece NumberOfPoints=\"18446744073709551615\"><PointData><DataArray Name=\"radius\">1</DataArray></PointData></Piece>";
+        assert!(err(&doc(huge)).contains("has 1 values, expected 18446744073709551615"));
+    }
+
+    #[test]
+    fn box_and_diameter_arrays() {
+        let text = doc("<FieldData><DataArray Name=\"box\" NumberOfTuples=\"3\">4 5 6</DataArray></FieldData>\
+             <Piece NumberOfPoints=\"1\"><PointData><DataArray Name=\"diameter\">2</DataArray></PointData>\
+             <Points><DataArray NumberOfComponents=\"3\">1 1 1</DataArray></Points></Piece>");
+        let pack = read_vtp(text.as_bytes(), None).unwrap();
+        assert_eq!(pack.fracture, Fracture::new(4.0, 5.0, 6.0));
+        assert_eq!(pack.radii, [1.0]);
+        let bad_box = doc("<FieldData><DataArray Name=\"box\">4 0 6</DataArray></FieldData>");
+        assert_eq!(err(&bad_box), "<input>:4: box height '0' is not a positive finite number");
+    }
+}

@@ -1,0 +1,6 @@
+//! Fuzzes `proppack_core::io::read_from` with Format::Vtp (see ../README.md).
+#![no_main]
+
+mod common;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| common::run(data, proppack_core::io::Format::Vtp));
