@@ -1,7 +1,7 @@
 //! Every error variant is reached, and its message names the value and the rule.
 
 use proppack_core::math::point;
-use proppack_core::{BottomLayer, Error, Fracture, Options, Packing, Scene, simulate};
+use proppack_core::{Basis, BottomLayer, Error, Fracture, Options, Packing, Scene, Sizes, simulate};
 
 #[allow(clippy::needless_pass_by_value)] // reads better at the call sites
 fn err(scene: Scene, options: Options) -> Error {
@@ -107,4 +107,26 @@ fn invalid_arrays() {
     assert!(e.to_string().contains("radius -0.5"), "{e}");
     let e = Packing::from_arrays(Fracture::new(-1.0, 1.0, 1.0), vec![], vec![]).unwrap_err();
     assert!(matches!(e, Error::InvalidParameter { name: "width", .. }));
+}
+
+#[test]
+fn file_and_parse_errors_name_the_file_and_line() {
+    let e = proppack_core::io::read(std::path::Path::new("/nonexistent/pack.csv"), None).unwrap_err();
+    assert!(matches!(e, Error::File { .. }), "{e:?}");
+    assert!(e.to_string().contains("/nonexistent/pack.csv"), "{e}");
+    let input = "x,y,z,r\n0.5,0.5,0.5,0.5\n0.5,0.5,abc,0.5\n";
+    let e = proppack_core::io::read_csv(input.as_bytes(), None).unwrap_err();
+    let Error::Parse { line, .. } = e else { panic!("{e:?}") };
+    assert_eq!(line, 3);
+}
+
+#[test]
+fn size_errors() {
+    let e = err(Scene::with_sizes(5.0, 5.0, 5.0, Sizes::Grade("20/41".into())), Options::default());
+    assert!(matches!(e, Error::InvalidSize { .. }) && e.to_string().contains("20/41"), "{e}");
+    let wide = Sizes::Discrete { diameters: vec![1.0, 0.01], fractions: vec![1.0, 1.0], basis: Basis::Number };
+    let e = err(Scene::with_sizes(5.0, 5.0, 5.0, wide), Options::default());
+    assert!(e.to_string().contains("size ratio"), "{e}");
+    let e = err(Scene::with_sizes(0.7, 5.0, 5.0, Sizes::Grade("20/40".into())), Options::default());
+    assert!(matches!(e, Error::BoxTooSmall { name: "width", .. }), "{e}");
 }
