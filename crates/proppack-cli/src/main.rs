@@ -1,12 +1,125 @@
-//! The `proppack` command line.
+//! The `proppack` command line: build sphere packings of proppant grains in a
+//! box-shaped fracture, check them, analyse them and draw them.
+//!
+//! ```text
+//! proppack simulate [--width W --height H --length L --diameter D ...] [-o pack.csv]
+//! proppack check FILE [--box W H L]
+//! proppack analyze FILE [--box W H L] [--json] [--plot profile.png]
+//! proppack render FILE [-o pack.png] [--view iso] [--color height]
+//! ```
+//!
+//! With no subcommand, `proppack` runs `simulate` on the default scene.
+//! Exit status: 0 success, 1 `check` found violations, 2 any error (one line
+//! on stderr), 130 a simulation stopped by Ctrl-C.
+//!
+//! The crate only parses flags, shows progress and calls `proppack_core`:
+//! one module per subcommand, plus the shared pieces (flag values, input
+//! files, the canvas and PNG writer).
 
-fn main() {
-    let pack = proppack_core::simulate(&proppack_core::Scene::default(), &proppack_core::Options::default());
-    match pack {
-        Ok(pack) => println!("{} spheres, solid fraction {:.4}", pack.len(), pack.summary.solid_fraction),
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2);
+mod analyze;
+mod canvas;
+mod check;
+mod errors;
+mod floor;
+mod font;
+mod input;
+mod plot;
+mod progress;
+mod render;
+mod simulate;
+mod values;
+
+use std::process::ExitCode;
+
+use clap::error::{ContextKind, ContextValue, ErrorKind};
+use clap::{Parser, Subcommand};
+
+use errors::EXIT_ERROR;
+
+/// Sphere packings of proppant in a hydraulic fracture (sequential deposition).
+///
+/// Lengths are in one unit of your choice, millimetres by convention; axes:
+/// x across the fracture width, y along its height, z along its length (the
+/// deposition direction, from the floor z = 0). With no subcommand, runs
+/// `simulate` on the default scene and writes pack.csv.
+#[derive(Debug, Parser)]
+#[command(name = "proppack", version, propagate_version = true, max_term_width = 100)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Build a pack and write it (.csv, .vtp, .data or .xyz).
+    Simulate(simulate::Args),
+    /// Check a pack file: no overlap, inside the box, every sphere held.
+    /// Exit status 1 when it finds violations.
+    Check(check::Args),
+    /// Porosity, Kozeny-Carman permeability, conductivity and coordination of a pack file.
+    Analyze(analyze::Args),
+    /// Draw a pack file as a PNG picture (shaded spheres).
+    Render(render::Args),
+}
+
+fn main() -> ExitCode {
+    errors::install_panic_hook();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&e),
+    };
+    let result = match &cli.command {
+        None => {
+            eprintln!(
+                "proppack: no subcommand given, so running `proppack simulate` on the default scene (see --help)"
+            );
+            match Cli::try_parse_from(["proppack", "simulate"]) {
+                Ok(Cli { command: Some(Command::Simulate(args)) }) => simulate::run(&args),
+                _ => unreachable!("the default simulate arguments parse"),
+            }
+        }
+        Some(Command::Simulate(args)) => simulate::run(args),
+        Some(Command::Check(args)) => check::run(args),
+        Some(Command::Analyze(args)) => analyze::run(args),
+        Some(Command::Render(args)) => render::run(args),
+    };
+    result.unwrap_or_else(|e| errors::report(&e))
+}
+
+/// Prints a clap error and returns its exit status: help and version as
+/// clap prints them (status 0), a bad flag value as one line, other usage
+/// errors with clap's usage hint (status 2).
+fn usage_error(e: &clap::Error) -> ExitCode {
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            // Printing help can only fail on a closed stdout; nothing to say then.
+            let _ = e.print();
+            ExitCode::SUCCESS
+        }
+        ErrorKind::ValueValidation => {
+            // Our value parsers phrase the whole line: `NAME VALUE is invalid: RULE`.
+            let text = e.to_string();
+            let line = text.lines().next().unwrap_or("error: invalid value").trim_end();
+            eprintln!("{line}");
+            ExitCode::from(EXIT_ERROR)
+        }
+        ErrorKind::InvalidValue => {
+            // An unknown choice (`--view side`): one line with the choices.
+            let context = |kind| e.get(kind).map(ToString::to_string);
+            match (context(ContextKind::InvalidArg), context(ContextKind::InvalidValue), e.get(ContextKind::ValidValue))
+            {
+                (Some(arg), Some(value), Some(ContextValue::Strings(valid))) => {
+                    let flag = arg.split_whitespace().next().unwrap_or(&arg).trim_start_matches('-').to_owned();
+                    eprintln!("error: {flag} '{value}' is invalid: must be one of {}", valid.join(", "));
+                }
+                _ => eprintln!("{}", e.to_string().lines().next().unwrap_or("error: invalid value").trim_end()),
+            }
+            ExitCode::from(EXIT_ERROR)
+        }
+        _ => {
+            let _ = e.print();
+            ExitCode::from(EXIT_ERROR)
         }
     }
 }

@@ -1,0 +1,127 @@
+//! Reading a pack file named on the command line (`check`, `render`,
+//! `analyze`), with the `--box W H L` override.
+
+use std::path::{Path, PathBuf};
+
+use proppack_core::io::Format;
+use proppack_core::scene::MAX_SIDE_IN_DIAMETERS;
+use proppack_core::{Fracture, Packing};
+
+use crate::errors::CliError;
+use crate::values::{self, show};
+
+/// The pack file and its box, shared by every subcommand that reads a pack.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PackFile {
+    /// The pack file: .csv, .vtp, .data (or .lmp) or .xyz, by extension.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The box [0, W] x [0, H] x [0, L] (width along x, height along y,
+    /// length along z, the deposition direction). Overrides a box stored in
+    /// the file; without it, the file's box is used, or for files without one
+    /// (CSV) the smallest box at the origin that holds every sphere.
+    #[arg(
+        long = "box",
+        num_args = 3,
+        value_names = ["W", "H", "L"],
+        allow_hyphen_values = true,
+        value_parser = values::positive(f64::MAX, "")
+    )]
+    pub box_size: Option<Vec<f64>>,
+}
+
+/// Where the box of a pack came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoxSource {
+    /// `--box`.
+    Given,
+    /// Stored in the file, or inferred from the spheres where the format may
+    /// hold a box (we cannot tell which).
+    File,
+    /// Inferred from the spheres (a CSV file holds no box).
+    Inferred,
+}
+
+impl BoxSource {
+    /// A note for the user, e.g. `(inferred from the spheres; give --box for the real one)`.
+    pub fn note(self) -> &'static str {
+        match self {
+            BoxSource::Given => " (from --box)",
+            BoxSource::File => "",
+            BoxSource::Inferred => " (inferred from the spheres: give --box W H L for the real box)",
+        }
+    }
+}
+
+impl PackFile {
+    /// Reads the pack, with the `--box` override, and checks that its box is
+    /// usable: each side at most 1e6 times the largest sphere diameter, the
+    /// scene rule of the core (f64 coordinates resolve contacts only that far).
+    ///
+    /// # Errors
+    /// An unknown extension, an unreadable or malformed file, or a box out of range.
+    pub fn read(&self) -> Result<(Packing, BoxSource), CliError> {
+        let given = self.box_size.as_ref().map(|b| Fracture::new(b[0], b[1], b[2]));
+        let format = Format::from_path(&self.file)?;
+        let pack = proppack_core::io::read(&self.file, given)?;
+        let source = match (given, format) {
+            (Some(_), _) => BoxSource::Given,
+            (None, Format::Csv) => BoxSource::Inferred,
+            (None, _) => BoxSource::File,
+        };
+        check_box(&pack, source)?;
+        Ok((pack, source))
+    }
+}
+
+/// Checks each box side against the largest sphere diameter.
+fn check_box(pack: &Packing, source: BoxSource) -> Result<(), CliError> {
+    let d_max = 2.0 * pack.radii.iter().copied().fold(0.0, f64::max);
+    if d_max == 0.0 {
+        return Ok(());
+    }
+    let names = ["box width", "box height", "box length"];
+    for (name, side) in names.into_iter().zip(pack.fracture.size()) {
+        if side / d_max > MAX_SIDE_IN_DIAMETERS {
+            let from = if source == BoxSource::Given { "" } else { " (the file's box)" };
+            return Err(CliError::invalid(
+                name,
+                show(side),
+                format!(
+                    "must be at most 1e6 times the largest sphere diameter {}{from}; is it in the pack's length unit?",
+                    show(d_max)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `W x H x L`.
+pub fn describe_box(fracture: &Fracture) -> String {
+    format!("{} x {} x {}", show(fracture.width), show(fracture.height), show(fracture.length))
+}
+
+/// Fails early, before a long simulation, if `path` cannot be a pack file:
+/// an unknown extension or a missing folder.
+///
+/// # Errors
+/// As said.
+pub fn check_output(path: &Path) -> Result<Format, CliError> {
+    let format = Format::from_path(path)?;
+    check_folder(path)?;
+    Ok(format)
+}
+
+/// Fails if the folder `path` would be written in does not exist.
+///
+/// # Errors
+/// As said.
+pub fn check_folder(path: &Path) -> Result<(), CliError> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => {
+            Err(CliError::Other(format!("{}: the folder {} does not exist", path.display(), dir.display())))
+        }
+        _ => Ok(()),
+    }
+}

@@ -1,0 +1,313 @@
+//! `proppack simulate`: build a pack, write it, print a summary.
+//!
+//! Ctrl-C stops the simulation cleanly: the CLI says how many spheres were
+//! placed, writes nothing (a partial pack at the output path could be taken
+//! for a full one; `--max-particles` makes a deliberate partial pack), prints
+//! the summary with `--json` (`"stop": "interrupted"`, `"output": null`), and
+//! exits with status 130.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use proppack_core::analysis::Report;
+use proppack_core::scene::DEFAULT_PARTICLE_LIMIT;
+use proppack_core::sizes::Sizes;
+use proppack_core::{BottomLayer, Options, Packing, Scene, StopReason, Summary, TopRule, simulate_with};
+
+use crate::analyze::{self, AnalysisArgs};
+use crate::errors::{CliError, EXIT_INTERRUPTED, stdout_error};
+use crate::floor::read_floor;
+use crate::input::{self, describe_box};
+use crate::progress::{self, Monitor};
+use crate::values::{self, show, to_usize};
+
+/// The largest count flag accepted.
+const MAX_COUNT: u64 = usize::MAX as u64;
+
+/// `proppack simulate`: pack spheres into a box and write the pack.
+///
+/// Lengths are in one unit of your choice (mm in these docs); the defaults
+/// are the default scene, a 5 x 20 x 20 mm slice of a 20/40 sand pack with
+/// d = 0.6 mm (about 10,000 spheres).
+#[derive(Debug, Clone, clap::Args)]
+pub struct Args {
+    /// Fracture width, along x (across the fracture).
+    #[arg(
+        long,
+        value_name = "W",
+        default_value_t = Scene::default().fracture.width,
+        allow_hyphen_values = true,
+        value_parser = values::Real,
+    )]
+    width: f64,
+    /// Fracture height, along y.
+    #[arg(
+        long,
+        value_name = "H",
+        default_value_t = Scene::default().fracture.height,
+        allow_hyphen_values = true,
+        value_parser = values::Real,
+    )]
+    height: f64,
+    /// Fracture length, along z (the deposition direction, from the floor z = 0).
+    #[arg(
+        long,
+        value_name = "L",
+        default_value_t = Scene::default().fracture.length,
+        allow_hyphen_values = true,
+        value_parser = values::Real,
+    )]
+    length: f64,
+    /// Particle diameter (the paper's R: a diameter, not a radius).
+    #[arg(
+        long,
+        value_name = "D",
+        default_value_t = default_diameter(),
+        allow_hyphen_values = true,
+        value_parser = values::Real,
+    )]
+    diameter: f64,
+    /// A sieve grade instead of one diameter: 12/20, 16/30, 20/40, 30/50,
+    /// 40/70, 100, or any other A/B pair of US mesh sizes (diameters in mm).
+    #[arg(long, value_name = "A/B", conflicts_with = "diameter")]
+    grade: Option<String>,
+    /// Seed of the random stream (the slack along the bottom edges); any whole
+    /// number from 0 to 2^64 - 1.
+    #[arg(
+        long,
+        default_value_t = Options::default().seed,
+        allow_hyphen_values = true,
+        value_parser = values::count(0, u64::MAX),
+    )]
+    seed: u64,
+    /// Stop after this many spheres (bottom layer included) [default: fill the box].
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = values::count(1, MAX_COUNT))]
+    max_particles: Option<u64>,
+    /// The bottom layer: monte-carlo (the paper's random layer), square or
+    /// hexagonal (regular lattices of spacing d), or a CSV file of floor
+    /// centres x,y.
+    #[arg(long, value_name = "LAYER|FILE.csv", default_value = "monte-carlo")]
+    bottom: String,
+    /// Where the topmost spheres may end: contained (wholly inside the box)
+    /// or centre-inside (centres inside, the paper's literal rule).
+    #[arg(long, value_enum, default_value_t = Top::Contained)]
+    top: Top,
+    /// Refuse scenes estimated to hold more spheres than this, before
+    /// allocating anything (about 120 bytes a sphere).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = DEFAULT_PARTICLE_LIMIT as u64,
+        allow_hyphen_values = true,
+        value_parser = values::count(1, MAX_COUNT),
+    )]
+    particle_limit: u64,
+    /// The pack file; its extension picks the format: .csv, .vtp (ParaView),
+    /// .data (LAMMPS/LIGGGHTS) or .xyz (OVITO).
+    #[arg(short, long, value_name = "FILE", default_value = "pack.csv")]
+    out: PathBuf,
+    /// Print the summary as one JSON object (the summary, porosity, rate, output path).
+    #[arg(long)]
+    json: bool,
+    /// No progress bar and no warnings.
+    #[arg(short, long)]
+    quiet: bool,
+    /// Also analyse the pack (porosity, permeability, conductivity, coordination);
+    /// any analysis flag implies it.
+    #[arg(long)]
+    analyze: bool,
+    #[command(flatten)]
+    analysis: AnalysisArgs,
+    /// For tests: behave as if Ctrl-C were pressed once this many spheres are
+    /// placed (seen every 1024 spheres).
+    #[arg(long, hide = true, value_name = "N", value_parser = values::count(1, MAX_COUNT))]
+    stop_after: Option<u64>,
+}
+
+/// The diameter of the default scene.
+fn default_diameter() -> f64 {
+    match Scene::default().sizes {
+        Sizes::Single(d) => d,
+        _ => 0.6,
+    }
+}
+
+/// `--top`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Top {
+    /// Every sphere wholly inside the box.
+    Contained,
+    /// Centres inside the box (the top layer pokes out by up to d/2).
+    #[value(alias = "center-inside")]
+    CentreInside,
+}
+
+/// The scene and options the flags describe. Every scene flag is turned
+/// into core types here, and only here.
+///
+/// # Errors
+/// An unknown bottom layer or an unreadable floor file. The numbers are
+/// validated by the core when the simulation starts.
+fn build_scene(args: &Args) -> Result<(Scene, Options), CliError> {
+    let sizes = match &args.grade {
+        Some(grade) => Sizes::Grade(grade.clone()),
+        None => Sizes::Single(args.diameter),
+    };
+    let scene = Scene::with_sizes(args.width, args.height, args.length, sizes);
+    let bottom = match args.bottom.as_str() {
+        "monte-carlo" | "montecarlo" | "random" => BottomLayer::MonteCarlo,
+        "square" => BottomLayer::Square,
+        "hexagonal" | "hex" => BottomLayer::Hexagonal,
+        file => {
+            let path = std::path::Path::new(file);
+            let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
+            if !is_csv && !path.exists() {
+                return Err(CliError::invalid(
+                    "bottom",
+                    format!("'{file}'"),
+                    "must be monte-carlo, square, hexagonal, or a FILE.csv of floor centres x,y",
+                ));
+            }
+            BottomLayer::Custom(read_floor(path)?)
+        }
+    };
+    let top = match args.top {
+        Top::Contained => TopRule::Contained,
+        Top::CentreInside => TopRule::CentreInside,
+    };
+    let options = Options {
+        seed: args.seed,
+        max_particles: args.max_particles.map(to_usize),
+        bottom,
+        top,
+        particle_limit: to_usize(args.particle_limit),
+    };
+    Ok((scene, options))
+}
+
+/// The JSON summary: the core's summary and what the CLI adds.
+#[derive(serde::Serialize)]
+struct JsonSummary<'a> {
+    #[serde(flatten)]
+    summary: &'a Summary,
+    /// `1 - solid_fraction`: the porosity of the whole box.
+    porosity: f64,
+    /// Spheres per second of wall-clock time (`null` for an instant run).
+    spheres_per_second: Option<f64>,
+    scene: &'a Scene,
+    /// The file written (`null` if interrupted).
+    output: Option<String>,
+    /// Its format.
+    format: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    analysis: Option<&'a Report>,
+}
+
+/// Spheres per second, if the time was measurable.
+fn rate(summary: &Summary) -> Option<f64> {
+    (summary.elapsed_seconds > 0.0).then(|| summary.count as f64 / summary.elapsed_seconds)
+}
+
+/// Runs `proppack simulate`.
+///
+/// # Errors
+/// An invalid scene or flag, or a pack that cannot be written.
+pub fn run(args: &Args) -> Result<ExitCode, CliError> {
+    let (scene, options) = build_scene(args)?;
+    let format = input::check_output(&args.out)?;
+    let analyze = args.analyze || args.analysis.any_given();
+    if analyze {
+        args.analysis.validate(&scene.fracture)?;
+    }
+    progress::install_interrupt_handler();
+    let monitor = Monitor::new(!args.quiet, args.stop_after.map(to_usize));
+    let result = simulate_with(&scene, &options, |p| monitor.observe(p));
+    monitor.finish();
+    let pack = result?;
+    let summary = &pack.summary;
+
+    if summary.stop == StopReason::Interrupted {
+        eprintln!("interrupted: {} spheres placed in {:.2} s; nothing written", summary.count, summary.elapsed_seconds);
+        if args.json {
+            print_json(&pack, &scene, None, None).map_err(|e| stdout_error(&e))?;
+        }
+        return Ok(ExitCode::from(EXIT_INTERRUPTED));
+    }
+
+    proppack_core::io::write(&args.out, &pack)?;
+    let report = if analyze { Some(args.analysis.run(&pack)?) } else { None };
+    if args.json {
+        print_json(&pack, &scene, Some((&args.out, format)), report.as_ref()).map_err(|e| stdout_error(&e))?;
+    } else {
+        let mut out = std::io::stdout().lock();
+        print_human(&mut out, &pack, &scene, &args.out, format).map_err(|e| stdout_error(&e))?;
+        if let Some(report) = &report {
+            analyze::print_report(&mut out, report, args.analysis.unit).map_err(|e| stdout_error(&e))?;
+        }
+        if let Some(plot) = &args.analysis.plot {
+            writeln!(out, "wrote {}", plot.display()).map_err(|e| stdout_error(&e))?;
+        }
+    }
+    if !summary.seed_dependent && !args.quiet {
+        eprintln!(
+            "warning: every seed gives the same pack for this scene: the paper's only randomness is the slack \
+             along the bottom edges, and this scene has none (box sides that are whole multiples of d, or a \
+             regular or given bottom layer)"
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Prints the JSON summary.
+fn print_json(
+    pack: &Packing,
+    scene: &Scene,
+    output: Option<(&PathBuf, proppack_core::io::Format)>,
+    analysis: Option<&Report>,
+) -> std::io::Result<()> {
+    let summary = &pack.summary;
+    let json = JsonSummary {
+        summary,
+        porosity: 1.0 - summary.solid_fraction,
+        spheres_per_second: rate(summary),
+        scene,
+        output: output.map(|(p, _)| p.display().to_string()),
+        format: output.map(|(_, f)| f.to_string()),
+        analysis,
+    };
+    let text = serde_json::to_string_pretty(&json).map_err(std::io::Error::other)?;
+    writeln!(std::io::stdout().lock(), "{text}")
+}
+
+/// Prints the short human summary.
+fn print_human(
+    out: &mut impl Write,
+    pack: &Packing,
+    scene: &Scene,
+    path: &std::path::Path,
+    format: proppack_core::io::Format,
+) -> std::io::Result<()> {
+    let s = &pack.summary;
+    let why = match s.stop {
+        StopReason::MaxParticles => "stopped at --max-particles",
+        _ => "the box is full",
+    };
+    writeln!(
+        out,
+        "{} spheres ({} in the bottom layer) in {}, {}, seed {}: {why}",
+        s.count,
+        s.bottom_count,
+        describe_box(&scene.fracture),
+        match &scene.sizes {
+            Sizes::Single(d) => format!("d = {}", show(*d)),
+            Sizes::Grade(g) => format!("grade {g}"),
+            other => format!("{other:?}"),
+        },
+        s.seed
+    )?;
+    writeln!(out, "solid fraction {:.4}, porosity {:.4} (whole box)", s.solid_fraction, 1.0 - s.solid_fraction)?;
+    let rate = rate(s).map_or_else(String::new, |r| format!(", {r:.0} spheres/s"));
+    writeln!(out, "{:.3} s{rate}", s.elapsed_seconds)?;
+    writeln!(out, "wrote {} ({format})", path.display())
+}

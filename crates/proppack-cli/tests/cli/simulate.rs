@@ -1,0 +1,206 @@
+//! `proppack simulate`: defaults, formats, JSON, warnings, bottom layers, interruption.
+
+use crate::{SMALL, proppack, temp};
+
+#[test]
+fn the_default_scene_writes_pack_csv_and_a_human_summary() {
+    let dir = temp();
+    let run = proppack(dir.path(), &["simulate", "-q"]).expect(0);
+    let csv = std::fs::read_to_string(dir.path().join("pack.csv")).unwrap();
+    assert!(csv.starts_with("x,y,z,r,rule\n"), "{}", &csv[..40]);
+    let spheres = csv.lines().count() - 1;
+    assert!(spheres > 8000, "{spheres}");
+    for word in ["spheres", "5 x 20 x 20", "d = 0.6", "solid fraction", "porosity", "spheres/s", "wrote pack.csv"] {
+        assert!(run.stdout.contains(word), "{word}: {}", run.stdout);
+    }
+    assert!(run.stdout.starts_with(&format!("{spheres} spheres")), "{}", run.stdout);
+}
+
+#[test]
+fn no_subcommand_runs_the_default_scene() {
+    let dir = temp();
+    let run = proppack(dir.path(), &[]).expect(0);
+    assert!(run.stderr.contains("running `proppack simulate`"), "{}", run.stderr);
+    assert!(dir.path().join("pack.csv").exists());
+}
+
+#[test]
+fn json_summary_parses_with_the_core_summary_and_the_cli_fields() {
+    let dir = temp();
+    let mut args = vec!["simulate", "--json", "-o", "p.vtp", "--seed", "7"];
+    args.extend(SMALL);
+    let run = proppack(dir.path(), &args).expect(0);
+    let json = run.json();
+    let count = json["count"].as_u64().unwrap();
+    assert!(count > 50);
+    assert_eq!(json["seed"], 7);
+    assert_eq!(json["stop"], "full");
+    assert_eq!(json["output"], "p.vtp");
+    let solid = json["solid_fraction"].as_f64().unwrap();
+    assert!((json["porosity"].as_f64().unwrap() - (1.0 - solid)).abs() < 1e-15);
+    assert!(json["spheres_per_second"].as_f64().is_some_and(|r| r > 0.0) || json["spheres_per_second"].is_null());
+    assert_eq!(json["scene"]["fracture"]["width"], 3.0);
+    assert!(json.get("analysis").is_none());
+    assert!(dir.path().join("p.vtp").exists());
+}
+
+#[test]
+fn analyze_adds_the_report_to_json_and_text() {
+    let dir = temp();
+    let mut args = vec!["simulate", "-q", "--json", "--analyze"];
+    args.extend(SMALL);
+    let json = proppack(dir.path(), &args).expect(0).json();
+    let whole = json["analysis"]["porosity"]["whole_box"].as_f64().unwrap();
+    assert!((whole - json["porosity"].as_f64().unwrap()).abs() < 1e-9, "{whole}");
+    assert!(json["analysis"]["contacts"]["mean_coordination"].as_f64().unwrap() > 2.0);
+
+    let mut args = vec!["simulate", "-q", "--plot", "profile.png"];
+    args.extend(SMALL);
+    let run = proppack(dir.path(), &args).expect(0);
+    for word in ["porosity:", "bulk", "permeability", "mD.ft", "coordination", "wrote profile.png"] {
+        assert!(run.stdout.contains(word), "{word}: {}", run.stdout);
+    }
+    assert!(std::fs::read(dir.path().join("profile.png")).unwrap().starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn seed_independent_scenes_warn_on_stderr() {
+    let dir = temp();
+    // 3 = 5 d: no slack along the edges, so no randomness at all.
+    let mut args = vec!["simulate", "--json"];
+    args.extend(SMALL);
+    let run = proppack(dir.path(), &args).expect(0);
+    assert_eq!(run.json()["seed_dependent"], false);
+    assert!(run.stderr.contains("warning: every seed gives the same pack"), "{}", run.stderr);
+    // --quiet silences it; stdout stays pure JSON either way.
+    args.push("-q");
+    assert!(proppack(dir.path(), &args).expect(0).stderr.is_empty());
+
+    let run = proppack(dir.path(), &["simulate", "--json", "--width", "3.1", "--height", "3.3", "--length", "2"]);
+    let run = run.expect(0);
+    assert_eq!(run.json()["seed_dependent"], true);
+    assert!(!run.stderr.contains("warning"), "{}", run.stderr);
+}
+
+#[test]
+fn every_output_format_is_written_and_checks_valid() {
+    let dir = temp();
+    for name in ["p.csv", "p.vtp", "p.data", "p.xyz"] {
+        let mut args = vec!["simulate", "-q", "-o", name, "--width", "3.1", "--height", "3.3", "--length", "3"];
+        args.extend(["--top", "centre-inside"]);
+        let run = proppack(dir.path(), &args).expect(0);
+        assert!(run.stdout.contains(&format!("wrote {name}")), "{}", run.stdout);
+        // Only CSV lacks the box; the checker then infers it from the spheres.
+        let mut check = vec!["check", name];
+        if name == "p.csv" {
+            check.extend(["--box", "3.1", "3.3", "3"]);
+        }
+        let run = proppack(dir.path(), &check);
+        // Centre-inside packs poke out of the top: the check reports that.
+        assert!(run.code == Some(0) || run.stdout.contains("top face"), "{name}: {}", run.stdout);
+    }
+}
+
+#[test]
+fn a_bad_output_path_fails_before_simulating() {
+    let dir = temp();
+    let run = proppack(dir.path(), &["simulate", "-o", "pack.txt"]).expect(2);
+    assert!(run.stderr.contains("pack.txt") && run.stderr.contains(".csv"), "{}", run.stderr);
+    let run = proppack(dir.path(), &["simulate", "-o", "missing/pack.csv"]).expect(2);
+    assert!(run.stderr.contains("does not exist"), "{}", run.stderr);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn regular_and_custom_bottom_layers() {
+    let dir = temp();
+    let mut args = vec!["simulate", "-q", "--bottom", "square", "--json"];
+    args.extend(SMALL);
+    let json = proppack(dir.path(), &args).expect(0).json();
+    assert_eq!(json["bottom_count"], 25);
+    let csv = std::fs::read_to_string(dir.path().join("pack.csv")).unwrap();
+    assert!(csv.contains("seed_layer"));
+
+    std::fs::write(dir.path().join("floor.csv"), "x,y\n0.3,0.3\n1.5,1.5\n# a comment\n2.7,2.7\n").unwrap();
+    let mut args = vec!["simulate", "-q", "--bottom", "floor.csv", "--json", "--max-particles", "40"];
+    args.extend(SMALL);
+    let json = proppack(dir.path(), &args).expect(0).json();
+    assert!(json["bottom_count"].as_u64().unwrap() >= 3);
+
+    std::fs::write(dir.path().join("bad.csv"), "x,y\n0.3,0.3\n1.5,oops\n").unwrap();
+    let run = proppack(dir.path(), &["simulate", "--bottom", "bad.csv"]).expect(2);
+    assert!(run.stderr.contains("bad.csv:3:") && run.stderr.contains("'oops'"), "{}", run.stderr);
+    let run = proppack(dir.path(), &["simulate", "--bottom", "hexagnal"]).expect(2);
+    assert!(run.stderr.contains("must be monte-carlo, square, hexagonal"), "{}", run.stderr);
+}
+
+#[test]
+fn an_interrupted_simulation_exits_130_and_writes_nothing() {
+    let dir = temp();
+    let args = ["simulate", "--json", "--width", "5", "--height", "10", "--length", "20", "--stop-after", "1000"];
+    let run = proppack(dir.path(), &args).expect(130);
+    let json = run.json();
+    assert_eq!(json["stop"], "interrupted");
+    assert!(json["output"].is_null());
+    // The observer is asked every 1024 spheres.
+    assert_eq!(json["count"], 1024);
+    assert!(run.stderr.contains("interrupted: 1024 spheres placed"), "{}", run.stderr);
+    assert!(run.stderr.contains("nothing written"));
+    assert!(!dir.path().join("pack.csv").exists());
+}
+
+/// Whether process `pid` has a handler for SIGINT (Linux: the `SigCgt` mask
+/// of `/proc/PID/status`, bit 1 for signal 2).
+#[cfg(target_os = "linux")]
+fn catches_sigint(pid: u32) -> bool {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("SigCgt:"))
+        .and_then(|mask| u64::from_str_radix(mask.trim(), 16).ok())
+        .is_some_and(|mask| mask & 0b10 != 0)
+}
+
+/// Ctrl-C for real: SIGINT to a running simulation, once its handler is in place.
+#[cfg(target_os = "linux")]
+#[test]
+fn sigint_stops_a_simulation_cleanly() {
+    use std::time::Duration;
+    let dir = temp();
+    // About 10^6 spheres: far longer than the wait below.
+    let child = crate::command(dir.path())
+        .args(["simulate", "--width", "20", "--height", "100", "--length", "150", "--json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while !catches_sigint(child.id()) {
+        assert!(start.elapsed() < Duration::from_secs(20), "the handler was never installed");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // Let it place some spheres first.
+    std::thread::sleep(Duration::from_millis(300));
+    let status = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(output.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted: ") && stderr.contains("spheres placed"), "{stderr}");
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(json["stop"], "interrupted");
+    assert!(!dir.path().join("pack.csv").exists());
+}
+
+#[test]
+fn sieve_grades_replace_the_diameter() {
+    let dir = temp();
+    let mut args = vec!["simulate", "-q", "--json", "--grade", "20/40"];
+    args.extend(SMALL);
+    let json = proppack(dir.path(), &args).expect(0).json();
+    assert!(json["classes"].as_array().is_some_and(|c| c.len() > 1), "{json}");
+    let run = proppack(dir.path(), &["simulate", "--grade", "20/41"]).expect(2);
+    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    assert!(run.stderr.contains("20/41"));
+    proppack(dir.path(), &["simulate", "--grade", "20/40", "--diameter", "0.5"]).expect(2);
+}
