@@ -201,10 +201,19 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
     let overlap_tol = options.overlap_tolerance * d_max;
     let contact_tol = options.contact_tolerance * d_max;
     let fracture = &packing.fracture;
-    let mut grid = Grid::new(fracture.size(), d_max);
+    // The grid spans the spheres (not the box, which may be huge for a pack
+    // read from a file), shifted to start at the origin, with cells of at
+    // least one diameter and at most about four cells per sphere.
+    let (lo, hi) = (0..n).filter(|&i| finite(i)).fold((Vector::INFINITY, Vector::NEG_INFINITY), |(lo, hi), i| {
+        (lo.min(packing.centers[i]), hi.max(packing.centers[i]))
+    });
+    let extent = if lo.x <= hi.x { hi - lo } else { Vector::ZERO };
+    let cell = d_max.max((extent + Vector::splat(d_max)).element_product().cbrt() / (4.0 * n as Real).cbrt());
+    let origin = if lo.x <= hi.x { lo } else { Vector::ZERO };
+    let mut grid = Grid::new(extent.to_array(), cell);
     for i in 0..n {
         if finite(i) {
-            grid.insert(Entry { center: packing.centers[i], radius: packing.radii[i], id: i as u32 });
+            grid.insert(Entry { center: packing.centers[i] - origin, radius: packing.radii[i], id: i as u32 });
         } else {
             report.not_finite += 1;
             violations.push(Violation { sphere: i, kind: ViolationKind::NotFinite, amount: 0.0 });
@@ -218,13 +227,14 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
     for i in (0..n).filter(|&i| finite(i)) {
         let (c, r) = (packing.centers[i], packing.radii[i]);
         normals.clear();
-        let _ = grid.visit::<()>(c, r + 0.5 * d_max + contact_tol, |e| {
+        let _ = grid.visit::<()>(c - origin, r + 0.5 * d_max + contact_tol, |e| {
             let j = e.id as usize;
             let reach = r + e.radius + contact_tol;
-            if j == i || (e.center - c).length_squared() > reach * reach {
+            let other = e.center + origin;
+            if j == i || (other - c).length_squared() > reach * reach {
                 return ControlFlow::Continue(());
             }
-            if let Some(k) = sphere_sphere(c, r, e.center, e.radius, contact_tol) {
+            if let Some(k) = sphere_sphere(c, r, other, e.radius, contact_tol) {
                 normals.push(k.normal);
                 // Each pair once.
                 if j > i {

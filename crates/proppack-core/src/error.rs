@@ -21,7 +21,7 @@ pub enum Error {
         rule: &'static str,
     },
     /// The box is narrower than one particle along one of its axes.
-    #[error("{name} {value} is smaller than the particle diameter {diameter}")]
+    #[error("{name} {value:?} is smaller than the particle diameter {diameter:?}")]
     BoxTooSmall {
         /// `width`, `height` or `length`.
         name: &'static str,

@@ -56,6 +56,8 @@ fn box_narrower_than_a_particle() {
     let e = err(Scene::new(0.5, 5.0, 5.0, 0.6), Options::default());
     assert_eq!(e, Error::BoxTooSmall { name: "width", value: 0.5, diameter: 0.6 });
     assert_eq!(e.to_string(), "width 0.5 is smaller than the particle diameter 0.6");
+    let e = err(Scene::new(5.0, 5.0, 5.0, 1e300), Options::default());
+    assert_eq!(e.to_string(), "width 5.0 is smaller than the particle diameter 1e300");
     assert!(matches!(
         err(Scene::new(5.0, 5.0, 0.59, 0.6), Options::default()),
         Error::BoxTooSmall { name: "length", .. }
