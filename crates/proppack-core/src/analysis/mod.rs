@@ -1,1 +1,55 @@
 //! Pack analysis: porosity, profiles, contacts, voxel images, permeability.
+//!
+//! Everything works on any [`Packing`](crate::Packing), built by proppack or
+//! read from elsewhere: spheres may differ in size, poke out of the box or
+//! overlap. The box is `[0, width] x [0, height] x [0, length]`; lengths are
+//! in the pack's unit, named by a [`LengthUnit`] where it matters (the
+//! permeability).
+//!
+//! - [`analyze`]: everything below in one [`Report`] (serde, JSON).
+//! - [`porosity()`], [`porosity_in`], [`bulk_porosity`]: exact porosities of
+//!   the box, of any sub-box [`Region`], and of the bulk away from the walls
+//!   and the top of the pack, from exact sphere-box volumes ([`volume`]).
+//! - [`porosity_profile`], [`porosity_profile_in`]: exact slab porosities
+//!   along an [`Axis`].
+//! - [`contacts()`]: sphere-sphere and sphere-wall contacts, coordination.
+//! - [`voxelize`]: a boolean voxel image for `PoreSpy` and `OpenPNM`.
+//! - [`permeability()`], [`kozeny_carman`]: Kozeny-Carman permeability and
+//!   fracture conductivity.
+//! - [`porosity_monte_carlo`]: a point-sampling estimate, for comparison.
+//!
+//! ```
+//! use proppack_core::analysis::{analyze, AnalysisOptions};
+//! use proppack_core::{simulate, Options, Scene};
+//!
+//! let pack = simulate(&Scene::new(5.0, 5.0, 5.0, 0.6), &Options::with_seed(1))?;
+//! let report = analyze(&pack, &AnalysisOptions::default())?; // lengths in mm
+//! assert!(report.porosity.whole_box > report.porosity.bulk.unwrap());
+//! let k = report.permeability.bulk.unwrap();
+//! println!("bulk porosity {:.3}, k = {:.0} D, conductivity {:.0} mD.ft",
+//!     k.porosity, k.darcy, k.conductivity_md_ft);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod cells;
+pub mod contacts;
+pub mod monte_carlo;
+pub mod permeability;
+pub mod porosity;
+pub mod region;
+pub mod report;
+pub mod volume;
+pub mod voxel;
+
+pub use contacts::{ContactOptions, Contacts, SphereContact, WallContact, contacts};
+pub use monte_carlo::{MonteCarloEstimate, MonteCarloOptions, porosity_monte_carlo};
+pub use permeability::{LengthUnit, Permeability, kozeny_carman, permeability};
+pub use porosity::{
+    Profile, bulk_porosity, bulk_region, pack_region, porosity, porosity_in, porosity_profile, porosity_profile_in,
+    sauter_mean_diameter, top_of_pack,
+};
+pub use region::{Axis, Region};
+pub use report::{
+    AnalysisOptions, ContactReport, Diameters, PermeabilityReport, PorosityReport, Profiles, Report, analyze,
+};
+pub use voxel::{VoxelImage, VoxelOptions, voxelize};
