@@ -7,7 +7,7 @@
 //! next sphere at the lowest position where it rests on three spheres, two
 //! spheres and a wall, or one sphere and two walls, overlapping nothing.
 //!
-//! The entry point is [`simulate`]; [`check`] verifies any pack
+//! The entry point is [`simulate`]; [`check()`] verifies any pack
 //! independently (no overlap, inside the box, every sphere held by
 //! frictionless contact forces).
 //!
@@ -25,7 +25,7 @@
 //!
 //! Layout: [`scene`] (inputs and their validation), [`packing`] (the
 //! algorithm), [`geometry`] (tangency solvers, contacts, the support test),
-//! [`pack`] (the result type), [`check`] (the invariant checker),
+//! [`pack`] (the result type), [`mod@check`] (the invariant checker),
 //! [`analysis`] (porosity, permeability, ...) and [`io`] (file formats).
 
 #![deny(missing_docs)]
@@ -40,10 +40,13 @@ pub mod pack;
 pub mod packing;
 pub mod scene;
 pub mod sizes;
+pub mod units;
 
+pub use analysis::{AnalysisOptions, Report, analyze};
 pub use check::{CheckOptions, CheckReport, Violation, ViolationKind, Violations, check, inspect};
 pub use error::Error;
 pub use pack::{Packing, Rule, StopReason, Summary, Support, Supports, Wall};
 pub use packing::{Progress, simulate, simulate_with};
 pub use scene::{BottomLayer, Fracture, Options, Scene, TopRule};
 pub use sizes::{Basis, SizeClasses, Sizes};
+pub use units::LengthUnit;

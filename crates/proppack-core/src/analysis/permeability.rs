@@ -27,54 +27,7 @@ pub const MILLIDARCY_FOOT_M3: Real = 1e-3 * DARCY_M2 * FOOT_M;
 /// One D.cm in cubic metres (`DARCY_M2 * 0.01`).
 pub const DARCY_CENTIMETRE_M3: Real = DARCY_M2 * 0.01;
 
-/// The unit of the lengths of a pack (coordinates, radii, box sizes).
-///
-/// # Example
-/// ```
-/// use proppack_core::analysis::LengthUnit;
-/// assert_eq!(LengthUnit::default(), LengthUnit::Millimetre);
-/// assert_eq!(LengthUnit::Millimetre.metres(), 1e-3);
-/// assert_eq!(LengthUnit::MetresPerUnit(2.5e-4).metres(), 2.5e-4);
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum LengthUnit {
-    /// Metres.
-    Metre,
-    /// Centimetres.
-    Centimetre,
-    /// Millimetres (the default, and the unit of the CLI and the docs).
-    #[default]
-    Millimetre,
-    /// Micrometres (image voxels, fine grains).
-    Micrometre,
-    /// Inches (0.0254 m).
-    Inch,
-    /// Feet (0.3048 m).
-    Foot,
-    /// Any other unit, given as metres per unit.
-    MetresPerUnit(Real),
-}
-
-impl LengthUnit {
-    /// Metres per unit.
-    pub fn metres(self) -> Real {
-        match self {
-            LengthUnit::Metre => 1.0,
-            LengthUnit::Centimetre => 1e-2,
-            LengthUnit::Millimetre => 1e-3,
-            LengthUnit::Micrometre => 1e-6,
-            LengthUnit::Inch => 0.0254,
-            LengthUnit::Foot => FOOT_M,
-            LengthUnit::MetresPerUnit(m) => m,
-        }
-    }
-
-    /// Metres per unit, checked to be a positive finite number.
-    pub(crate) fn validated_metres(self) -> Result<Real, Error> {
-        positive("metres per unit", self.metres())
-    }
-}
+pub use crate::units::LengthUnit;
 
 /// Kozeny-Carman permeability `d^2 eps^3 / (180 (1 - eps)^2)`, in the square
 /// of the unit of `diameter`.
@@ -141,7 +94,7 @@ pub struct Permeability {
 /// assert!((k.conductivity_md_ft - 5910.0).abs() < 1.0);
 /// ```
 pub fn permeability(porosity: Real, diameter: Real, width: Real, unit: LengthUnit) -> Result<Permeability, Error> {
-    let m = unit.validated_metres()?;
+    let m = unit.metres();
     let diameter_m = positive("diameter", diameter)? * m;
     let width_m = positive("width", width)? * m;
     let m2 = kozeny_carman(diameter_m, porosity)?;

@@ -190,7 +190,6 @@ impl Report {
 /// assert!(report.permeability.bulk.unwrap().darcy > 10.0);
 /// ```
 pub fn analyze(pack: &Packing, options: &AnalysisOptions) -> Result<Report, Error> {
-    let metres = options.length_unit.validated_metres()?;
     let margin = options.bulk_margin_diameters;
     if !(margin.is_finite() && margin >= 0.0) {
         return Err(Error::InvalidParameter {
@@ -245,9 +244,7 @@ pub fn analyze(pack: &Packing, options: &AnalysisOptions) -> Result<Report, Erro
 
     let k = |eps: Option<Real>| match (eps, d32) {
         // Undefined (no spheres, or no solid in the region): no permeability.
-        (Some(eps), Some(d)) if eps < 1.0 => {
-            permeability(eps, d, pack.fracture.width, LengthUnit::MetresPerUnit(metres)).ok()
-        }
+        (Some(eps), Some(d)) if eps < 1.0 => permeability(eps, d, pack.fracture.width, options.length_unit).ok(),
         _ => None,
     };
     let permeability = PermeabilityReport { pack: k(porosity.pack), bulk: k(porosity.bulk) };

@@ -1,6 +1,5 @@
 //! LAMMPS / LIGGGHTS data files, atom_style sphere (LIGGGHTS: granular).
 
-use std::fmt;
 use std::io::{BufRead, Write};
 
 use super::{Lines, Num, Spheres, check_radius, check_side, check_writable, parse_error, parse_real, write_error};
@@ -8,59 +7,7 @@ use crate::error::{Error, positive};
 use crate::math::{Real, point};
 use crate::pack::{Packing, Rule};
 use crate::scene::Fracture;
-
-/// A unit of length, for converting between a pack and a file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum LengthUnit {
-    /// Metre (SI; LAMMPS `units si`).
-    Metre,
-    /// Centimetre (LAMMPS `units cgs`).
-    Centimetre,
-    /// Millimetre (proppack's convention).
-    Millimetre,
-    /// Micrometre (LAMMPS `units micro`).
-    Micrometre,
-}
-
-impl LengthUnit {
-    /// Every unit.
-    pub const ALL: [LengthUnit; 4] =
-        [LengthUnit::Metre, LengthUnit::Centimetre, LengthUnit::Millimetre, LengthUnit::Micrometre];
-
-    /// The unit's size as a power of ten of a metre (`-3` for millimetres).
-    pub const fn exponent(self) -> i32 {
-        match self {
-            LengthUnit::Metre => 0,
-            LengthUnit::Centimetre => -2,
-            LengthUnit::Millimetre => -3,
-            LengthUnit::Micrometre => -6,
-        }
-    }
-
-    /// The symbol (`"mm"`), as written in a data file's title line.
-    pub const fn symbol(self) -> &'static str {
-        match self {
-            LengthUnit::Metre => "m",
-            LengthUnit::Centimetre => "cm",
-            LengthUnit::Millimetre => "mm",
-            LengthUnit::Micrometre => "um",
-        }
-    }
-
-    /// The unit with the given symbol (`"m"`, `"cm"`, `"mm"`, `"um"` or `"µm"`).
-    pub fn from_symbol(symbol: &str) -> Option<LengthUnit> {
-        match symbol {
-            "µm" | "μm" => Some(LengthUnit::Micrometre),
-            s => LengthUnit::ALL.into_iter().find(|u| u.symbol() == s),
-        }
-    }
-}
-
-impl fmt::Display for LengthUnit {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.symbol())
-    }
-}
+pub use crate::units::LengthUnit;
 
 /// Default grain density: 2650 kg/m^3 (quartz sand), in SI units like the
 /// default file unit, metres.
@@ -99,6 +46,16 @@ impl Default for LammpsOptions {
     fn default() -> Self {
         Self { pack_unit: LengthUnit::Millimetre, file_unit: LengthUnit::Metre, density: DEFAULT_DENSITY }
     }
+}
+
+/// The power of ten of a metric unit; data files convert between metric
+/// units only, by an exact shift of the decimal point.
+fn metric_exponent(unit: LengthUnit) -> Result<i32, Error> {
+    unit.decimal_exponent().ok_or(Error::InvalidParameter {
+        name: "length unit",
+        value: unit.metres(),
+        rule: "data files convert between metric units only (m, cm, mm, um); convert inches or feet first",
+    })
 }
 
 /// The text of `x`, in a unit `shift` powers of ten smaller (`x * 10^shift`),
@@ -184,7 +141,7 @@ pub fn write_lammps(out: &mut impl Write, pack: &Packing, options: &LammpsOption
             reason: format!("radius {:e} is too large: its diameter is not a finite number", pack.radii[index]),
         });
     }
-    let shift = options.pack_unit.exponent() - options.file_unit.exponent();
+    let shift = metric_exponent(options.pack_unit)? - metric_exponent(options.file_unit)?;
     let (pu, fu) = (options.pack_unit, options.file_unit);
     let len = |x: Real| shifted(x, shift);
     let f = &pack.fracture;
@@ -278,7 +235,7 @@ pub fn read_lammps(input: impl BufRead, fracture: Option<Fracture>, options: &La
         None => return Err(parse_error(1, "empty file: expected a LAMMPS data file (a title line, then the header)")),
         Some((_, title)) => title_unit(title).unwrap_or(options.file_unit),
     };
-    let shift = file_unit.exponent() - options.pack_unit.exponent();
+    let shift = metric_exponent(file_unit)? - metric_exponent(options.pack_unit)?;
     let mut header = Header::default();
     // Header: up to the first section line.
     let mut section: Option<(String, usize)> = None;

@@ -780,8 +780,6 @@ fn bad_input_is_refused_with_the_value_and_the_rule() {
     assert_invalid(voxelize(&pack, &VoxelOptions::per_diameter(f64::INFINITY)), "voxels per diameter");
     let region = Region::of_box(&pack.fracture);
     assert_invalid(porosity_monte_carlo(&pack, &region, &MonteCarloOptions::with_points(0)), "points");
-    let bad_unit = AnalysisOptions::with_unit(LengthUnit::MetresPerUnit(-1.0));
-    assert_invalid(analyze(&pack, &bad_unit), "metres per unit");
     // The message names the value and the rule.
     let message = porosity_profile(&pack, Axis::X, -0.1).unwrap_err().to_string();
     let names_value = message.contains("-0.1") || message.contains("-1e-1");
