@@ -3,6 +3,7 @@
 
 use std::ops::ControlFlow;
 
+use proppack_core::analysis::{self, ContactOptions, Region, bulk_porosity, bulk_region, porosity_in};
 use proppack_core::math::Real;
 use proppack_core::{
     BottomLayer, CheckOptions, Options, Packing, Rule, Scene, StopReason, Support, TopRule, check, inspect, simulate,
@@ -85,6 +86,55 @@ fn square_seed_layer_grows_fcc() {
     for i in interior {
         assert_eq!(coordination[i], 12, "sphere {i} at {}", p.centers[i]);
     }
+}
+
+#[test]
+fn square_seed_layer_fcc_porosity_of_whole_cells() {
+    // A region of whole periodic cells of the stacking (1 x 1 x 2 layers of
+    // d / sqrt 2), away from the walls, with faces through sphere centres:
+    // exactly the FCC porosity 1 - pi / (3 sqrt 2) = 25.95 %.
+    let p = pack(&Scene::new(8.0, 8.0, 8.0, 1.0), &Options { bottom: BottomLayer::Square, ..Options::default() });
+    let s = 1.0 / 2f64.sqrt();
+    let region = Region::new([1.5, 1.5, 0.5 + 2.0 * s], [5.5, 5.5, 0.5 + 6.0 * s]);
+    let eps = porosity_in(&p, &region).unwrap();
+    let fcc = 1.0 - std::f64::consts::PI / (3.0 * 2f64.sqrt());
+    assert!((eps - fcc).abs() < 1e-9, "porosity {eps} vs FCC {fcc}");
+}
+
+/// Random packs of the paper's rule, several seeds: (bulk solid fraction, bulk mean coordination).
+fn bulk_statistics() -> Vec<(Real, Real)> {
+    (0..4)
+        .map(|seed| {
+            // Sides that are not multiples of d, so that the edges have slack.
+            let p = pack(&Scene::new(12.3, 20.7, 20.0, 1.0), &Options::with_seed(seed));
+            let solid = 1.0 - bulk_porosity(&p, 2.0).unwrap();
+            let c = analysis::contacts(&p, &ContactOptions::default()).unwrap();
+            let z = c.mean_coordination_in(&p.centers, &bulk_region(&p, 2.0).unwrap()).unwrap();
+            (solid, z)
+        })
+        .collect()
+}
+
+#[test]
+fn bulk_solid_fraction_and_coordination_of_random_packs() {
+    let stats = bulk_statistics();
+    let n = stats.len() as Real;
+    let solid = stats.iter().map(|s| s.0).sum::<Real>() / n;
+    let z = stats.iter().map(|s| s.1).sum::<Real>() / n;
+    eprintln!("bulk solid fraction {solid:.4}, bulk mean coordination {z:.3} (mean over {n} seeds)");
+    // Sequential deposition reaches about 0.58 with local drop-and-roll rules
+    // and about 0.6 with global lowest-pocket rules like this one
+    // (algorithm.md, anchors.md); measured here 0.606 +- 0.001 over seeds.
+    // Below 0.58 would mean pockets are missed; above 0.63 is random close
+    // packing, which no sequential geometric rule reaches.
+    assert!((0.58..0.63).contains(&solid), "bulk solid fraction {solid}");
+    // Every sphere placed on three spheres brings three contacts, each
+    // shared by two spheres: a mean near 6 (measured 6.00). Extra exact
+    // contacts are rare in a random pack, so the band is narrow.
+    assert!((5.9..6.2).contains(&z), "bulk coordination {z}");
+    // The seeds give different packs of nearly the same density.
+    let spread = stats.iter().map(|s| s.0).fold(0.0, Real::max) - stats.iter().map(|s| s.0).fold(1.0, Real::min);
+    assert!(spread > 0.0 && spread < 0.01, "spread {spread}");
 }
 
 /// Contacts per sphere within 1e-9 d (brute force: these packs are small).
