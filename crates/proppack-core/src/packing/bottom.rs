@@ -245,30 +245,15 @@ impl Engine<'_> {
 
     /// Inward filling of the floor, nearest to a side wall first.
     fn fill_floor(&mut self) {
-        self.activate_all();
-        let mut queues: Vec<Queue> = self.classes.iter().map(|_| Queue::default()).collect();
-        for s in 0..self.len() {
-            self.gather_for(s);
-            for (class, queue) in queues.iter_mut().enumerate() {
+        self.fill(Self::floor_candidates_around);
+    }
+
+    /// Queues, for every active class, the floor positions next to floor sphere `s`.
+    fn floor_candidates_around(&mut self, s: usize, queues: &mut [Queue]) {
+        self.gather_for(s);
+        for (class, queue) in queues.iter_mut().enumerate() {
+            if self.classes[class].active {
                 self.floor_candidates(s, class, queue);
-            }
-        }
-        while self.stop.is_none() {
-            let Some(class) = self.draw_class() else { break };
-            let r = self.classes[class].radius;
-            let Some(c) = self.best_valid(&mut queues[class], r) else {
-                self.classes[class].active = false;
-                continue;
-            };
-            self.place(c.center, r, c.rule, c.supports);
-            if self.stop.is_none() {
-                let s = self.len() - 1;
-                self.gather_for(s);
-                for (class, queue) in queues.iter_mut().enumerate() {
-                    if self.classes[class].active {
-                        self.floor_candidates(s, class, queue);
-                    }
-                }
             }
         }
     }

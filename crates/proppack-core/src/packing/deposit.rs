@@ -94,26 +94,8 @@ impl Engine<'_> {
 
     /// Places spheres at the lowest valid candidate until none fits.
     pub(super) fn deposit(&mut self) {
-        self.activate_all();
-        let mut queues: Vec<Queue> = self.classes.iter().map(|_| Queue::default()).collect();
-        for s in 0..self.len() {
-            self.candidates_around(s, &mut queues);
-        }
-        while self.stop.is_none() {
-            let Some(class) = self.draw_class() else {
-                self.stop = Some(StopReason::Full);
-                break;
-            };
-            let r = self.classes[class].radius;
-            let Some(c) = self.best_valid(&mut queues[class], r) else {
-                self.classes[class].active = false;
-                continue;
-            };
-            self.place(c.center, r, c.rule, c.supports);
-            if self.stop.is_none() {
-                self.candidates_around(self.len() - 1, &mut queues);
-            }
-        }
+        self.fill(Self::candidates_around);
+        self.stop.get_or_insert(StopReason::Full);
     }
 
     /// Queues, for every active class, the valid resting positions that touch

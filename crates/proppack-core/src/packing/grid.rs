@@ -52,21 +52,7 @@ impl Grid {
     /// Calls `f` on every sphere in the cells that meet the cube of half-side
     /// `reach` around `p`, until `f` breaks. The caller tests distances.
     pub fn visit<B>(&self, p: Point, reach: Real, mut f: impl FnMut(&Entry) -> ControlFlow<B>) -> ControlFlow<B> {
-        let Some([(x0, x1), (y0, y1), (z0, z1)]) = self.cell_range(p, reach) else {
-            return ControlFlow::Continue(());
-        };
-        let slab = self.nx * self.ny;
-        for iz in z0..=z1 {
-            for iy in y0..=y1 {
-                let row = iz * slab + iy * self.nx;
-                for cell in &self.cells[row + x0..=row + x1] {
-                    for e in cell {
-                        f(e)?;
-                    }
-                }
-            }
-        }
-        ControlFlow::Continue(())
+        self.visit_cells(p, reach, |cell| cell.iter().try_for_each(&mut f))
     }
 
     /// Like [`Grid::visit`], but only for spheres with `id >= since`. Cells
@@ -81,6 +67,12 @@ impl Grid {
         since: u32,
         mut f: impl FnMut(&Entry) -> ControlFlow<B>,
     ) -> ControlFlow<B> {
+        self.visit_cells(p, reach, |cell| cell.iter().rev().take_while(|e| e.id >= since).try_for_each(&mut f))
+    }
+
+    /// Calls `f` on every allocated cell that meets the cube of half-side
+    /// `reach` around `p`, until `f` breaks.
+    fn visit_cells<B>(&self, p: Point, reach: Real, mut f: impl FnMut(&[Entry]) -> ControlFlow<B>) -> ControlFlow<B> {
         let Some([(x0, x1), (y0, y1), (z0, z1)]) = self.cell_range(p, reach) else {
             return ControlFlow::Continue(());
         };
@@ -89,9 +81,7 @@ impl Grid {
             for iy in y0..=y1 {
                 let row = iz * slab + iy * self.nx;
                 for cell in &self.cells[row + x0..=row + x1] {
-                    for e in cell.iter().rev().take_while(|e| e.id >= since) {
-                        f(e)?;
-                    }
+                    f(cell)?;
                 }
             }
         }

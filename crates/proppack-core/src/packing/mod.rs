@@ -348,6 +348,32 @@ impl Engine<'_> {
         }));
     }
 
+    /// The loop both phases share (bottom-layer fill, upper layers): draw
+    /// the class of the next sphere, take the best valid candidate of that
+    /// class (or, if it has none, exhaust the class and draw again), place
+    /// it, and queue the candidates it makes, until no class fits or the run
+    /// must stop. `candidates_around(engine, s, queues)` queues, for every
+    /// active class, the candidates that sphere `s` makes.
+    fn fill(&mut self, candidates_around: fn(&mut Self, usize, &mut [candidates::Queue])) {
+        self.activate_all();
+        let mut queues: Vec<candidates::Queue> = self.classes.iter().map(|_| candidates::Queue::default()).collect();
+        for s in 0..self.len() {
+            candidates_around(self, s, &mut queues);
+        }
+        while self.stop.is_none() {
+            let Some(class) = self.draw_class() else { return };
+            let r = self.classes[class].radius;
+            let Some(c) = self.best_valid(&mut queues[class], r) else {
+                self.classes[class].active = false;
+                continue;
+            };
+            self.place(c.center, r, c.rule, c.supports);
+            if self.stop.is_none() {
+                candidates_around(self, self.len() - 1, &mut queues);
+            }
+        }
+    }
+
     /// Pops candidates until one is still free of every sphere placed since
     /// it was made; `None` when the queue runs dry.
     fn best_valid(&self, queue: &mut candidates::Queue, r: Real) -> Option<candidates::Candidate> {
