@@ -7,3 +7,4 @@ mod geometry;
 mod hard_cases;
 mod io;
 mod packing;
+mod sizes;
