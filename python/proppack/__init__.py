@@ -11,23 +11,40 @@ Simulation of Proppant Particles*). Results are numpy arrays.
 True
 >>> pack.check()  # raises proppack.CheckError on any violation
 
-Main entries: :func:`simulate`, :class:`Packing` (with
-:meth:`Packing.from_arrays` for packs made elsewhere and :meth:`Packing.check`),
-and the exceptions :class:`ProppackError`, :class:`InvalidInputError` (also a
-``ValueError``) and :class:`CheckError`. ``python -m proppack`` runs a demo.
+Main entries: :func:`simulate` (one diameter, a sieve ``grade`` or a size
+distribution; :func:`size_classes` shows what a grade means),
+:class:`Packing` (with :meth:`Packing.from_arrays` for packs made elsewhere,
+:meth:`Packing.check`, :meth:`Packing.write` and the analysis methods
+:meth:`Packing.porosity`, :meth:`Packing.bulk_porosity`,
+:meth:`Packing.profile`, :meth:`Packing.contacts`, :meth:`Packing.voxelize`),
+:func:`read`, :func:`analyze` and :func:`plot_profiles`; and the exceptions
+:class:`ProppackError`, :class:`InvalidInputError` (also a ``ValueError``),
+:class:`FormatError` (a malformed file, an ``InvalidInputError``),
+:class:`FileError` (also an ``OSError``) and :class:`CheckError`.
+``python -m proppack`` runs a demo.
 """
 
-from ._proppack import CheckError, InvalidInputError, ProppackError, __version__
+from ._proppack import CheckError, FileError, FormatError, InvalidInputError, ProppackError, __version__
 from ._packing import RULE_NAMES, WALL_NAMES, Packing
+from ._analysis import analyze, plot_profiles
+from ._io import read
 from ._simulate import simulate
+from ._sizes import GRADES, size_classes
 
 __all__ = [
     "CheckError",
+    "FileError",
+    "FormatError",
+    "GRADES",
     "InvalidInputError",
     "Packing",
     "ProppackError",
     "RULE_NAMES",
     "WALL_NAMES",
     "__version__",
+    "analyze",
+    "plot_profiles",
+    "read",
     "simulate",
+    "size_classes",
 ]

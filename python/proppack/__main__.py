@@ -19,7 +19,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--width", type=float, default=5.0, help="box width along x (default 5.0)")
     parser.add_argument("--height", type=float, default=20.0, help="box height along y (default 20.0)")
     parser.add_argument("--length", type=float, default=20.0, help="box length along z (default 20.0)")
-    parser.add_argument("--diameter", type=float, default=0.6, help="particle diameter (default 0.6)")
+    sizes = parser.add_mutually_exclusive_group()
+    sizes.add_argument("--diameter", type=float, default=None, help="particle diameter (default 0.6)")
+    sizes.add_argument("--grade", default=None, help="a sieve grade instead, e.g. 20/40 (diameters in mm)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument("--max-particles", type=int, default=None, help="stop after this many spheres")
     parser.add_argument("--bottom", default="monte_carlo", choices=["monte_carlo", "square", "hexagonal"])
@@ -33,6 +35,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             args.height,
             args.length,
             args.diameter,
+            grade=args.grade,
             seed=args.seed,
             max_particles=args.max_particles,
             bottom=args.bottom,
@@ -48,12 +51,23 @@ def main(argv: Optional[List[str]] = None) -> int:
     s = pack.summary
     w, h, l = pack.box
     rate = s["count"] / s["elapsed_seconds"] if s["elapsed_seconds"] > 0 else float("inf")
-    print(f"proppack {__version__}: box {w:g} x {h:g} x {l:g}, diameter {args.diameter:g}, seed {pack.seed}")
+    if args.grade is not None:
+        sizes_text = f"grade {args.grade}"
+    else:
+        sizes_text = f"diameter {2 * float(pack.radii[0]) if pack.n else 0.6:g}"
+    print(f"proppack {__version__}: box {w:g} x {h:g} x {l:g}, {sizes_text}, seed {pack.seed}")
     print(f"spheres         {s['count']:,} ({s['bottom_count']:,} in the bottom layer), stop: {s['stop']}")
     print(f"solid fraction  {pack.solid_fraction:.4f}")
     print(f"time            {s['elapsed_seconds']:.3f} s ({rate:,.0f} spheres/s)")
     counts = ", ".join(f"{name} {count:,}" for name, count in pack.rule_counts().items() if count)
     print(f"rules           {counts}")
+    if len(s["classes"]) > 1:
+        print("size classes    d        number requested/achieved  mass requested/achieved")
+        for c in s["classes"]:
+            print(
+                f"                {c['diameter']:.4f}   {c['requested_number_fraction']:.4f} / {c['number_fraction']:.4f}"
+                f"            {c['requested_mass_fraction']:.4f} / {c['mass_fraction']:.4f}"
+            )
     if not args.no_check:
         try:
             pack.check()

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, Dict, Optional, Tuple
+import os
+from typing import Any, ClassVar, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -24,7 +25,10 @@ _STATE_VERSION = 1
 class Packing:
     """A packing of spheres in the box ``[0, W] x [0, H] x [0, L]``.
 
-    Build one with :func:`proppack.simulate` or :meth:`Packing.from_arrays`.
+    Build one with :func:`proppack.simulate`, :func:`proppack.read` or
+    :meth:`Packing.from_arrays`; write it with :meth:`write`, analyse it
+    with :meth:`porosity`, :meth:`bulk_porosity`, :meth:`profile`,
+    :meth:`contacts`, :meth:`voxelize` and :func:`proppack.analyze`.
     The arrays are parallel (sphere ``i`` has ``centers[i]``, ``radii[i]``,
     ``rules[i]`` and ``supports[i]``) and read-only, so that they always agree
     with the summary; copy them (``pack.centers.copy()``) to edit, and build a
@@ -59,7 +63,10 @@ class Packing:
     summary : dict
         ``count``, ``bottom_count``, ``solid_fraction``, ``elapsed_seconds``,
         ``seed``, ``seed_dependent``, ``stop`` (``"full"``, ``"max_particles"``
-        or ``"imported"``).
+        or ``"imported"``), and ``classes``: one dict per size class, largest
+        first, with ``diameter``, ``requested_number_fraction``,
+        ``requested_mass_fraction``, ``count``, ``number_fraction`` and
+        ``mass_fraction`` (achieved); empty for imported packs.
     """
 
     __slots__ = ("_box", "_centers", "_radii", "_rules", "_supports", "_top", "_summary")
@@ -132,7 +139,7 @@ class Packing:
             "rules": self._rules,
             "supports": self._supports,
             "top": self._top,
-            "summary": dict(self._summary),
+            "summary": self.summary,
         }
 
     def __setstate__(self, state: Dict[str, Any]) -> None:
@@ -155,6 +162,8 @@ class Packing:
         self._box = tuple(float(side) for side in state["box"])  # type: ignore[assignment]
         self._top = str(state["top"])
         self._summary = dict(state["summary"])
+        # Packs pickled before size classes existed have none recorded.
+        self._summary.setdefault("classes", [])
 
     @property
     def centers(self) -> np.ndarray:
@@ -188,8 +197,10 @@ class Packing:
 
     @property
     def summary(self) -> Dict[str, Any]:
-        """Summary numbers (a copy): count, bottom_count, solid_fraction, elapsed_seconds, seed, seed_dependent, stop."""
-        return dict(self._summary)
+        """Summary numbers (a copy): count, bottom_count, solid_fraction, elapsed_seconds, seed, seed_dependent, stop, classes."""
+        summary = dict(self._summary)
+        summary["classes"] = [dict(c) for c in summary["classes"]]
+        return summary
 
     @property
     def n(self) -> int:
@@ -269,6 +280,230 @@ class Packing:
             contact_tolerance=contact_tolerance,
             max_listed=max_listed,
         )
+
+    # -- files ---------------------------------------------------------------
+
+    def write(
+        self,
+        path: Union[str, "os.PathLike[str]"],
+        *,
+        unit: Optional[str] = None,
+        file_unit: Optional[str] = None,
+        density: Optional[float] = None,
+    ) -> None:
+        """Write the pack to a file whose extension picks the format.
+
+        ============  =====================================  ==================================
+        extension     format                                 for
+        ============  =====================================  ==================================
+        ``.csv``      header ``x,y,z,r,rule``                numpy, pandas, spreadsheets
+        ``.vtp``      VTK XML PolyData, point data           ParaView (Glyph filter: Sphere,
+                      ``radius`` and ``rule``, box in        scale by ``radius``, factor 2)
+                      FieldData
+        ``.data``     LAMMPS/LIGGGHTS data file,             ``read_data`` of a DEM run
+        ``.lmp``      atom_style sphere, in SI by default
+        ``.xyz``      extended XYZ with ``Lattice=``         OVITO, ASE
+        ============  =====================================  ==================================
+
+        Numbers are written in their shortest round-trip form, so
+        :func:`proppack.read` gives back the same centres, radii, rules and
+        box, bit for bit. Supports are not stored.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file; overwritten if it exists.
+        unit : str, optional
+            LAMMPS data files only: the unit of the pack's lengths, ``"mm"``
+            (default), ``"m"``, ``"cm"`` or ``"um"``.
+        file_unit : str, optional
+            LAMMPS data files only: the unit of the file's lengths, ``"m"``
+            (default, LAMMPS ``units si``), ``"cm"`` or ``"um"``. The
+            conversion shifts the decimal point, so it is exact.
+        density : float, optional
+            LAMMPS data files only: the grain density written for every atom,
+            in the file's unit system (default 2650 kg/m^3, quartz sand).
+
+        Raises
+        ------
+        InvalidInputError
+            An unknown extension, or a LAMMPS option for another format.
+        FileError
+            The file cannot be written (also an ``OSError``).
+
+        Examples
+        --------
+        >>> import os, tempfile, proppack
+        >>> pack = proppack.Packing.from_arrays([[0.5, 0.5, 0.5]], [0.5], (1.0, 1.0, 1.0))
+        >>> path = os.path.join(tempfile.mkdtemp(), "pack.vtp")
+        >>> pack.write(path)
+        >>> proppack.read(path).centers.tolist()
+        [[0.5, 0.5, 0.5]]
+        """
+        _proppack.write(self, path, unit=unit, file_unit=file_unit, density=density)
+
+    # -- analysis ------------------------------------------------------------
+
+    def porosity(self, region: Optional[Sequence[Sequence[float]]] = None) -> float:
+        """Exact porosity of the box, or of a sub-box.
+
+        The volume of each sphere inside the region is computed analytically
+        (sphere-box intersection volumes), so spheres cut by the region's
+        faces count exactly; nothing is sampled.
+
+        Parameters
+        ----------
+        region : ((x0, y0, z0), (x1, y1, z1)), optional
+            An axis-aligned box inside the pack's box; ``None`` (default) for
+            the whole box.
+
+        Returns
+        -------
+        float
+            Pore volume over region volume, in ``[0, 1]`` for packs without
+            overlaps.
+
+        Raises
+        ------
+        InvalidInputError
+            A region that is empty or not inside the box.
+
+        Examples
+        --------
+        >>> import proppack
+        >>> pack = proppack.Packing.from_arrays([[0.5, 0.5, 0.5]], [0.5], (2.0, 1.0, 1.0))
+        >>> round(pack.porosity(((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))), 6)  # 1 - pi/6
+        0.476401
+        >>> pack.porosity(((1.0, 0.0, 0.0), (2.0, 1.0, 1.0)))
+        1.0
+        """
+        return float(_proppack.porosity(self, region))
+
+    def bulk_porosity(self, margin: float = 2.0) -> float:
+        """Exact porosity of the bulk, away from the walls and the top.
+
+        The bulk region is the box shrunk by ``margin`` Sauter mean diameters
+        (``d32 = sum d^3 / sum d^2``) from each side wall, from the floor and
+        from the top of the pack (the highest sphere top).
+
+        Parameters
+        ----------
+        margin : float, optional
+            The margin in Sauter mean diameters (default 2).
+
+        Raises
+        ------
+        InvalidInputError
+            A negative margin, an empty pack, or a margin that leaves no region.
+        """
+        return float(_proppack.bulk_porosity(self, margin))
+
+    def profile(self, axis: str = "x", bin_width: Optional[float] = None) -> Tuple[np.ndarray, np.ndarray]:
+        """Exact porosity profile of the box along one axis.
+
+        Parameters
+        ----------
+        axis : {"x", "y", "z"}, optional
+            ``"x"`` across the fracture width (the wall effect, default),
+            ``"y"`` along its height, ``"z"`` along the deposition direction.
+        bin_width : float, optional
+            Width of the slabs, in the pack's length unit; default a
+            twentieth of the Sauter mean diameter. Bins start at 0; all have
+            this width but the last, which ends at the box face and may be
+            narrower.
+
+        Returns
+        -------
+        centres, porosity : numpy.ndarray
+            ``(k,)`` float64 bin centres and the exact porosity of each slab.
+            The width-weighted mean of the porosities is :meth:`porosity`.
+
+        Examples
+        --------
+        >>> import proppack
+        >>> pack = proppack.Packing.from_arrays([[0.5, 0.5, 0.5]], [0.5], (2.0, 1.0, 1.0))
+        >>> centres, eps = pack.profile("x", bin_width=1.0)
+        >>> centres.tolist(), float(eps[1])
+        ([0.5, 1.5], 1.0)
+        """
+        return _proppack.profile(self, axis, bin_width)
+
+    def contacts(self, tolerance: Optional[float] = None) -> Tuple[np.ndarray, np.ndarray]:
+        """Sphere-sphere contacts and coordination numbers.
+
+        Two spheres touch when the gap between their surfaces is at most
+        ``tolerance`` times the largest diameter (overlaps count as contacts).
+
+        Parameters
+        ----------
+        tolerance : float, optional
+            Default 1e-6: finds the contacts of packs written with six or
+            more significant digits. Soft-contact DEM packs need more.
+
+        Returns
+        -------
+        coordination : numpy.ndarray
+            ``(n,)`` int64: how many spheres each sphere touches (walls not
+            counted).
+        pairs : numpy.ndarray
+            ``(m, 2)`` int64 pairs ``(i, j)``, ``i < j``, sorted.
+
+        Examples
+        --------
+        >>> import proppack
+        >>> pack = proppack.Packing.from_arrays([[0.5, 0.5, 0.5], [1.5, 0.5, 0.5]], [0.5, 0.5], (2.0, 1.0, 1.0))
+        >>> coordination, pairs = pack.contacts()
+        >>> coordination.tolist(), pairs.tolist()
+        ([1, 1], [[0, 1]])
+        """
+        return _proppack.contacts(self, tolerance)
+
+    def voxelize(self, voxel_size: Optional[float] = None, voxels_per_diameter: float = 10.0) -> np.ndarray:
+        """A boolean voxel image of the pack, ``True`` = solid.
+
+        The box is cut into ``(nx, ny, nz)`` voxels, ``n = max(1,
+        round(side / voxel_size))`` per axis, so the image covers the box
+        exactly and the voxel side along each axis is
+        ``numpy.divide(pack.box, img.shape)`` (the requested size when it
+        divides the side). A voxel is solid when its centre lies in a sphere
+        (an exact test).
+
+        Axis order: ``img[i, j, k]`` is the voxel at ``x`` index ``i`` (axis 0,
+        across the fracture width), ``y`` index ``j`` (axis 1, along the
+        height) and ``z`` index ``k`` (axis 2, the deposition direction, from
+        the floor). PoreSpy and OpenPNM take ``True`` as the phase of
+        interest, the pore space, so pass ``~img``:
+        ``porespy.metrics.porosity(~img)`` equals ``1 - img.mean()``, and
+        ``porespy.networks.snow2(~img, voxel_size=h)`` extracts a pore
+        network (proppack does not depend on PoreSpy).
+
+        Parameters
+        ----------
+        voxel_size : float, optional
+            The voxel side in the pack's length unit.
+        voxels_per_diameter : float, optional
+            Without ``voxel_size``: voxels per Sauter mean diameter
+            (default 10).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(nx, ny, nz)`` bool, C order, one byte per voxel.
+
+        Raises
+        ------
+        InvalidInputError
+            A voxel size that is not positive, or an image of more than 4e9 voxels.
+
+        Examples
+        --------
+        >>> import proppack
+        >>> pack = proppack.Packing.from_arrays([[0.5, 0.5, 0.5]], [0.5], (1.0, 1.0, 2.0))
+        >>> img = pack.voxelize(voxel_size=0.25)
+        >>> img.shape, bool(img[1, 1, 1]), bool(img[0, 0, 0])
+        ((4, 4, 8), True, False)
+        """
+        return _proppack.voxelize(self, voxel_size, voxels_per_diameter)
 
     def __repr__(self) -> str:
         w, h, l = self._box

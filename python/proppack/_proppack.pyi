@@ -4,11 +4,27 @@ Users call the pure-Python API in :mod:`proppack`; these functions take and
 return plain values and numpy arrays. A *state* dict has the keys ``box``
 (tuple of 3 floats), ``centers`` ((n, 3) float64), ``radii`` ((n,) float64),
 ``rules`` ((n,) uint8), ``supports`` ((n, 3) int64), ``top`` (str) and
-``summary`` (dict).
+``summary`` (dict, with ``classes``: a list of dicts per size class).
+Functions taking a pack take anything with a Packing's attributes and
+rebuild the core pack from its arrays.
 """
 
-from typing import Any, Callable, Dict, Optional, Protocol, Sequence, SupportsFloat, SupportsIndex, Tuple, Union
+import os
+from typing import (
+    Any,
+    Callable,
+    Dict,
+    Mapping,
+    Optional,
+    Protocol,
+    Sequence,
+    SupportsFloat,
+    SupportsIndex,
+    Tuple,
+    Union,
+)
 
+import numpy as np
 import numpy.typing as npt
 
 __version__: str
@@ -19,12 +35,21 @@ BOTTOM_NAMES: Tuple[str, ...]
 TOP_NAMES: Tuple[str, ...]
 PROGRESS_INTERVAL: int
 DEFAULT_PARTICLE_LIMIT: int
+GRADES: Tuple[str, ...]
+MAX_CLASSES: int
+DEFAULT_LOGNORMAL_CLASSES: int
 
 class ProppackError(Exception):
-    """Base class of every error raised by proppack (OS errors, internal errors)."""
+    """Base class of every error raised by proppack (raised as is for internal errors)."""
 
 class InvalidInputError(ProppackError, ValueError):
     """A parameter, an array or a file's contents is invalid."""
+
+class FormatError(InvalidInputError):
+    """A pack file is malformed; the message is ``path:line: what is wrong``."""
+
+class FileError(ProppackError, OSError):
+    """A file cannot be opened, read or written."""
 
 class CheckError(ProppackError):
     """A pack breaks an invariant of the checker."""
@@ -45,13 +70,18 @@ class _PackLike(Protocol):
 
 _Real = Union[SupportsFloat, SupportsIndex]
 _Int = SupportsIndex
+_Path = Union[str, "os.PathLike[str]"]
+_Sizes = Union[_Real, Mapping[str, Any], None]
+_Region = Union[Sequence[Sequence[_Real]], npt.ArrayLike]
 
 def simulate(
     *,
     width: _Real,
     height: _Real,
     length: _Real,
-    diameter: _Real,
+    diameter: Optional[_Real],
+    grade: Optional[str],
+    sizes: _Sizes,
     seed: _Int,
     max_particles: Optional[_Int],
     bottom: Union[str, npt.ArrayLike],
@@ -78,6 +108,59 @@ def inspect(
 
 def defaults() -> Dict[str, Any]:
     """The core's default scene and options, by ``simulate`` argument name."""
+
+def size_classes(
+    *, diameter: Optional[_Real] = None, grade: Optional[str] = None, sizes: _Sizes = None
+) -> Dict[str, Any]:
+    """``diameters``, ``number_fractions``, ``mass_fractions`` (float64 arrays) and ``sauter_diameter``."""
+
+def write(
+    pack: _PackLike,
+    path: _Path,
+    *,
+    unit: Optional[str] = None,
+    file_unit: Optional[str] = None,
+    density: Optional[_Real] = None,
+) -> None:
+    """Write a pack to a file, in the format of its extension."""
+
+def read(
+    path: _Path,
+    box: Optional[Sequence[_Real]] = None,
+    *,
+    unit: Optional[str] = None,
+    file_unit: Optional[str] = None,
+) -> Dict[str, Any]:
+    """The state dict of the pack in a file."""
+
+def porosity(pack: _PackLike, region: Optional[_Region] = None) -> float:
+    """Exact porosity of the box or of a region ``((x0, y0, z0), (x1, y1, z1))``."""
+
+def bulk_porosity(pack: _PackLike, margin: _Real) -> float:
+    """Exact porosity of the bulk region, ``margin`` Sauter diameters from walls, floor and top."""
+
+def profile(
+    pack: _PackLike, axis: str, bin_width: Optional[_Real] = None
+) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Bin centres and exact porosities along ``axis``."""
+
+def contacts(
+    pack: _PackLike, tolerance: Optional[_Real] = None
+) -> Tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
+    """Coordination numbers ``(n,)`` and contact pairs ``(m, 2)``."""
+
+def voxelize(pack: _PackLike, voxel_size: Optional[_Real], voxels_per_diameter: _Real) -> npt.NDArray[np.bool_]:
+    """The ``(nx, ny, nz)`` boolean image, True = solid."""
+
+def analyze(
+    pack: _PackLike,
+    *,
+    unit: str,
+    bulk_margin: _Real,
+    profile_bin: Optional[_Real],
+    contact_tolerance: Optional[_Real],
+) -> str:
+    """The core's report as JSON."""
 
 def _panic_for_tests() -> None:
     """Panic inside Rust (raises ProppackError); for tests."""

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import secrets
-from typing import Any, Callable, Optional, Union
+from typing import Any, Callable, Mapping, Optional, Union
 
 from . import _proppack
 from ._packing import Packing
@@ -20,8 +20,10 @@ def simulate(
     width: float = 5.0,
     height: float = 20.0,
     length: float = 20.0,
-    diameter: float = 0.6,
+    diameter: Optional[float] = None,
     *,
+    grade: Optional[str] = None,
+    sizes: Union[float, Mapping[str, Any], None] = None,
     seed: Optional[int] = 0,
     max_particles: Optional[int] = None,
     bottom: Any = "monte_carlo",
@@ -29,7 +31,7 @@ def simulate(
     particle_limit: int = DEFAULT_PARTICLE_LIMIT,
     progress: Union[bool, Callable[[int, int], Any], None] = False,
 ) -> Packing:
-    """Pack spheres of one diameter into a box by sequential deposition.
+    """Pack spheres into a box by sequential deposition.
 
     The box is ``[0, width] x [0, height] x [0, length]`` (one length unit of
     your choice, e.g. mm): x across the fracture width, y along its height,
@@ -37,6 +39,14 @@ def simulate(
     floor ``z = 0``. The bottom layer is laid first, then every next sphere
     goes to the lowest position where it rests on three spheres, two spheres
     and a wall, or one sphere and two walls, overlapping nothing.
+
+    The grains have one ``diameter`` (0.6 when no size is given), a sieve
+    ``grade``, or the ``sizes`` of a distribution; give at most one of the
+    three. With several size classes, the class of each next sphere is drawn
+    from the number fractions with the seeded random stream, and it goes to
+    the lowest position for its own size; ``pack.summary["classes"]`` reports
+    the requested and achieved fractions. :func:`proppack.size_classes`
+    shows the classes a grade or a distribution resolves into.
 
     The GIL is released while the core runs, so other Python threads go on.
     Ctrl-C stops a run well within half a second and raises
@@ -46,9 +56,36 @@ def simulate(
     Parameters
     ----------
     width, height, length : float
-        Box sizes; each at least ``diameter`` and at most 1e6 diameters.
-    diameter : float
-        Particle diameter (a diameter, not a radius).
+        Box sizes; each at least the largest diameter and at most 1e6
+        smallest diameters.
+    diameter : float, optional
+        Particle diameter (a diameter, not a radius); 0.6 when neither
+        ``grade`` nor ``sizes`` is given.
+    grade : str, optional
+        A sieve grade, ``"A/B"`` with A and B US mesh numbers of the ASTM E11
+        table (``"12/20"``, ``"16/30"``, ``"20/40"``, ``"30/50"``,
+        ``"40/70"``, ...), or ``"100"`` (70/140). Diameters are in mm, so give
+        the box in mm. The grains are spread with equal mass between each
+        pair of consecutive ASTM sieves from A to B, each class at the
+        geometric mean of its two openings (20/40: four classes from 0.78 to
+        0.46 mm).
+    sizes : float or dict, optional
+        A float is one diameter. A dict is one of
+
+        - ``{"diameters": [...], "fractions": [...], "basis": "number"}``:
+          discrete diameters with fractions (any scale) by ``"number"`` (the
+          default) or by ``"mass"``;
+        - ``{"openings": [...], "retained": [...]}``: a lab sieve analysis,
+          openings from coarse to fine (mm) and the mass retained between
+          consecutive openings (one fewer than the openings; any scale);
+        - ``{"d50": ..., "sigma": ..., "classes": 6}``: a log-normal mass
+          distribution of median ``d50`` and geometric standard deviation
+          ``sigma`` (> 1), cut at ``d50 / sigma**2.5 .. d50 * sigma**2.5``
+          into ``classes`` (default 6, at most 16) bins of equal width in
+          ``ln d``.
+
+        Mass fractions become number fractions as ``m / d**3`` (equal
+        density).
     seed : int or None, optional
         Seed of the random stream (the slack along the bottom edges), an
         integer in ``[0, 2**64)``. ``None`` draws a fresh seed from the OS;
@@ -80,8 +117,10 @@ def simulate(
     ------
     InvalidInputError
         A parameter out of range (NaN, negative, a box smaller than a
-        particle, too many spheres, ...); also a ``ValueError``. The message
-        names the parameter, the value and the rule.
+        particle, too many spheres, an unknown grade, a ``sizes`` dict with
+        an unknown key, two of ``diameter``, ``grade`` and ``sizes``, ...);
+        also a ``ValueError``. The message names the parameter, the value
+        and the rule.
     TypeError
         A parameter of the wrong type (a string or ``None`` for a number).
     KeyboardInterrupt
@@ -94,6 +133,10 @@ def simulate(
     >>> pack.centers.shape == (pack.n, 3)
     True
     >>> pack.check()
+    >>> graded = proppack.simulate(4.0, 4.0, 4.0, grade="20/40", seed=1)
+    >>> len(graded.summary["classes"])
+    4
+    >>> graded.check()
     """
     if seed is None:
         seed = secrets.randbits(64)
@@ -113,6 +156,8 @@ def simulate(
             height=height,
             length=length,
             diameter=diameter,
+            grade=grade,
+            sizes=sizes,
             seed=seed,
             max_particles=max_particles,
             bottom=bottom,

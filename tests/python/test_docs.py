@@ -5,10 +5,12 @@ import doctest
 import pytest
 
 import proppack
-from proppack import _packing, _simulate
+from proppack import _analysis, _io, _packing, _simulate, _sizes
 
 
-@pytest.mark.parametrize("module", [proppack, _simulate, _packing], ids=lambda m: m.__name__)
+@pytest.mark.parametrize(
+    "module", [proppack, _simulate, _packing, _sizes, _io, _analysis], ids=lambda m: m.__name__
+)
 def test_docstring_examples(module):
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0

@@ -17,7 +17,19 @@ def test_hierarchy():
     assert issubclass(proppack.InvalidInputError, ValueError)
     assert issubclass(proppack.CheckError, proppack.ProppackError)
     assert not issubclass(proppack.CheckError, ValueError)
-    for cls in (proppack.ProppackError, proppack.InvalidInputError, proppack.CheckError):
+    # A malformed file is bad input; a file that cannot be opened is an OS error.
+    assert issubclass(proppack.FormatError, proppack.InvalidInputError)
+    assert issubclass(proppack.FormatError, ValueError)
+    assert issubclass(proppack.FileError, proppack.ProppackError)
+    assert issubclass(proppack.FileError, OSError)
+    assert not issubclass(proppack.FileError, ValueError)
+    for cls in (
+        proppack.ProppackError,
+        proppack.InvalidInputError,
+        proppack.CheckError,
+        proppack.FileError,
+        proppack.FormatError,
+    ):
         assert cls.__module__ == "proppack"
         assert cls.__doc__
 

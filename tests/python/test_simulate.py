@@ -27,7 +27,11 @@ def test_arrays_have_documented_shapes_and_dtypes(small_pack):
 
 def test_summary_agrees_with_arrays(small_pack):
     s = small_pack.summary
-    assert set(s) == {"count", "bottom_count", "solid_fraction", "elapsed_seconds", "seed", "seed_dependent", "stop"}
+    assert set(s) == {
+        "count", "bottom_count", "solid_fraction", "elapsed_seconds", "seed", "seed_dependent", "stop", "classes"
+    }
+    (only,) = s["classes"]
+    assert only["diameter"] == 0.6 and only["count"] == small_pack.n
     assert s["count"] == small_pack.n
     assert s["stop"] == small_pack.stop == "full"
     assert s["seed"] == small_pack.seed == 1
@@ -152,7 +156,12 @@ def test_numpy_scalars_and_ints_are_accepted():
 
 def test_python_defaults_are_the_core_defaults():
     signature = inspect.signature(proppack.simulate)
-    for name, value in _proppack.defaults().items():
+    defaults = _proppack.defaults()
+    # The diameter is None in the signature (so that grade= or sizes= can
+    # replace it) and the core's default when no size is given.
+    assert signature.parameters["diameter"].default is None
+    assert proppack.size_classes()["diameters"].tolist() == [defaults.pop("diameter")]
+    for name, value in defaults.items():
         assert signature.parameters[name].default == value, name
     assert _proppack.DEFAULT_PARTICLE_LIMIT == _proppack.defaults()["particle_limit"]
 

@@ -3,6 +3,8 @@
 //!
 //! ```text
 //! proppack simulate [--width W --height H --length L --diameter D ...] [-o pack.csv]
+//!     sizes: --diameter D | --grade 20/40 | --sizes 0.8:0.3,0.4:0.7 [--size-basis mass]
+//!            | --sieve 0.85,0.6,0.425 --retained 30,70 | --lognormal D50,SIGMA[,CLASSES]
 //! proppack check FILE [--box W H L]
 //! proppack analyze FILE [--box W H L] [--json] [--plot profile.png]
 //! proppack render FILE [-o pack.png] [--view iso] [--color height]
@@ -53,7 +55,8 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Build a pack and write it (.csv, .vtp, .data or .xyz).
-    Simulate(simulate::Args),
+    // Boxed: its many flags make it far larger than the other variants.
+    Simulate(Box<simulate::Args>),
     /// Check a pack file: no overlap, inside the box, every sphere held.
     /// Exit status 1 when it finds violations.
     Check(check::Args),
@@ -115,6 +118,15 @@ fn usage_error(e: &clap::Error) -> ExitCode {
                 }
                 _ => eprintln!("{}", e.to_string().lines().next().unwrap_or("error: invalid value").trim_end()),
             }
+            ExitCode::from(EXIT_ERROR)
+        }
+        ErrorKind::ArgumentConflict | ErrorKind::MissingRequiredArgument => {
+            // Flags that exclude or need each other (`--grade` with
+            // `--diameter`, `--sieve` without `--retained`): the first
+            // paragraph of clap's message, which names them, as one line.
+            let text = e.to_string();
+            let paragraph: Vec<&str> = text.lines().map(str::trim).take_while(|line| !line.is_empty()).collect();
+            eprintln!("{}", paragraph.join(" "));
             ExitCode::from(EXIT_ERROR)
         }
         _ => {

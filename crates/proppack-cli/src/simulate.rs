@@ -12,7 +12,7 @@ use std::process::ExitCode;
 
 use proppack_core::analysis::Report;
 use proppack_core::scene::DEFAULT_PARTICLE_LIMIT;
-use proppack_core::sizes::Sizes;
+use proppack_core::sizes::{Basis, Sizes};
 use proppack_core::{BottomLayer, Options, Packing, Scene, StopReason, Summary, TopRule, simulate_with};
 
 use crate::analyze::{self, AnalysisArgs};
@@ -70,8 +70,58 @@ pub struct Args {
     diameter: f64,
     /// A sieve grade instead of one diameter: 12/20, 16/30, 20/40, 30/50,
     /// 40/70, 100, or any other A/B pair of US mesh sizes (diameters in mm).
+    /// Equal mass between consecutive ASTM E11 sieves, each class at the
+    /// geometric mean of its two openings.
     #[arg(long, value_name = "A/B", conflicts_with = "diameter")]
     grade: Option<String>,
+    /// Discrete sizes instead of one diameter: DIAMETER:FRACTION pairs, e.g.
+    /// 0.8:0.3,0.4:0.7 (fractions of any scale, by number unless
+    /// --size-basis mass).
+    #[arg(
+        long,
+        value_name = "D:F,...",
+        allow_hyphen_values = true,
+        value_parser = values::Pairs,
+        conflicts_with_all = ["diameter", "grade"],
+    )]
+    sizes: Option<values::SizePairs>,
+    /// Whether the fractions of --sizes count grains or weigh them.
+    #[arg(long, value_enum, value_name = "BASIS", requires = "sizes")]
+    size_basis: Option<SizeBasis>,
+    /// A lab sieve analysis instead of one diameter: the sieve openings in mm,
+    /// coarsest first, e.g. 0.85,0.6,0.425; with --retained.
+    #[arg(
+        long,
+        value_name = "O,...",
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        value_parser = values::Real,
+        requires = "retained",
+        conflicts_with_all = ["diameter", "grade", "sizes"],
+    )]
+    sieve: Option<Vec<f64>>,
+    /// The mass retained between consecutive --sieve openings (one number
+    /// fewer than the openings, any scale), e.g. 30,70.
+    #[arg(
+        long,
+        value_name = "M,...",
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        value_parser = values::Real,
+        requires = "sieve",
+    )]
+    retained: Option<Vec<f64>>,
+    /// A log-normal mass distribution instead of one diameter: median d50,
+    /// geometric standard deviation sigma (> 1) and the number of classes
+    /// (default 6, at most 16), cut at d50 / sigma^2.5 .. d50 * sigma^2.5.
+    #[arg(
+        long,
+        value_name = "D50,SIGMA[,CLASSES]",
+        allow_hyphen_values = true,
+        value_parser = values::LogNormal,
+        conflicts_with_all = ["diameter", "grade", "sizes", "sieve"],
+    )]
+    lognormal: Option<values::LogNormalSpec>,
     /// Seed of the random stream (the slack along the bottom edges); any whole
     /// number from 0 to 2^64 - 1.
     #[arg(
@@ -133,6 +183,15 @@ fn default_diameter() -> f64 {
     }
 }
 
+/// `--size-basis`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SizeBasis {
+    /// Fractions of the number of grains.
+    Number,
+    /// Fractions of the mass of grains.
+    Mass,
+}
+
 /// `--top`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum Top {
@@ -150,9 +209,23 @@ enum Top {
 /// An unknown bottom layer or an unreadable floor file. The numbers are
 /// validated by the core when the simulation starts.
 fn build_scene(args: &Args) -> Result<(Scene, Options), CliError> {
-    let sizes = match &args.grade {
-        Some(grade) => Sizes::Grade(grade.clone()),
-        None => Sizes::Single(args.diameter),
+    let sizes = if let Some(grade) = &args.grade {
+        Sizes::Grade(grade.clone())
+    } else if let Some(values::SizePairs(pairs)) = &args.sizes {
+        Sizes::Discrete {
+            diameters: pairs.iter().map(|p| p.0).collect(),
+            fractions: pairs.iter().map(|p| p.1).collect(),
+            basis: match args.size_basis {
+                Some(SizeBasis::Mass) => Basis::Mass,
+                _ => Basis::Number,
+            },
+        }
+    } else if let (Some(openings), Some(retained)) = (&args.sieve, &args.retained) {
+        Sizes::Sieve { openings: openings.clone(), retained: retained.clone() }
+    } else if let Some(l) = args.lognormal {
+        Sizes::LogNormal { d50: l.d50, sigma: l.sigma, classes: l.classes }
+    } else {
+        Sizes::Single(args.diameter)
     };
     let scene = Scene::with_sizes(args.width, args.height, args.length, sizes);
     let bottom = match args.bottom.as_str() {
@@ -299,15 +372,43 @@ fn print_human(
         s.count,
         s.bottom_count,
         describe_box(&scene.fracture),
-        match &scene.sizes {
-            Sizes::Single(d) => format!("d = {}", show(*d)),
-            Sizes::Grade(g) => format!("grade {g}"),
-            other => format!("{other:?}"),
-        },
+        describe_sizes(&scene.sizes),
         s.seed
     )?;
+    if s.classes.len() > 1 {
+        writeln!(out, "size classes (requested -> achieved):")?;
+        for c in &s.classes {
+            writeln!(
+                out,
+                "  d = {:.4}: number {:.4} -> {:.4}, mass {:.4} -> {:.4}, {} spheres",
+                c.diameter,
+                c.requested_number_fraction,
+                c.number_fraction,
+                c.requested_mass_fraction,
+                c.mass_fraction,
+                c.count
+            )?;
+        }
+    }
     writeln!(out, "solid fraction {:.4}, porosity {:.4} (whole box)", s.solid_fraction, 1.0 - s.solid_fraction)?;
     let rate = rate(s).map_or_else(String::new, |r| format!(", {r:.0} spheres/s"));
     writeln!(out, "{:.3} s{rate}", s.elapsed_seconds)?;
     writeln!(out, "wrote {} ({format})", path.display())
+}
+
+/// The sizes in a few words: `d = 0.6`, `grade 20/40`, ...
+fn describe_sizes(sizes: &Sizes) -> String {
+    let list = |values: &[f64]| values.iter().map(|&v| show(v)).collect::<Vec<_>>().join(", ");
+    match sizes {
+        Sizes::Single(d) => format!("d = {}", show(*d)),
+        Sizes::Grade(g) => format!("grade {g}"),
+        Sizes::Sieve { openings, .. } => format!("sieve analysis on {}", list(openings)),
+        Sizes::Discrete { diameters, basis, .. } => {
+            let by = if *basis == Basis::Mass { "mass" } else { "number" };
+            format!("d = {} (fractions by {by})", list(diameters))
+        }
+        Sizes::LogNormal { d50, sigma, classes } => {
+            format!("log-normal d50 = {}, sigma = {}, {classes} classes", show(*d50), show(*sigma))
+        }
+    }
 }

@@ -156,6 +156,89 @@ impl TypedValueParser for Count {
     }
 }
 
+/// The `--sizes` value: `DIAMETER:FRACTION` pairs separated by commas.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SizePairs(pub Vec<(f64, f64)>);
+
+/// Parses `--sizes 0.8:0.3,0.4:0.7` (numbers only: their rules are the core's).
+#[derive(Debug, Clone, Copy)]
+pub struct Pairs;
+
+impl Pairs {
+    /// The pairs, or the rule the text breaks.
+    fn check(s: &str) -> Result<SizePairs, &'static str> {
+        const RULE: &str = "must be DIAMETER:FRACTION pairs separated by commas, e.g. 0.8:0.3,0.4:0.7";
+        s.split(',')
+            .map(|pair| {
+                let (d, f) = pair.split_once(':').ok_or(RULE)?;
+                Ok((d.trim().parse().map_err(|_| RULE)?, f.trim().parse().map_err(|_| RULE)?))
+            })
+            .collect::<Result<_, _>>()
+            .map(SizePairs)
+    }
+}
+
+impl TypedValueParser for Pairs {
+    type Value = SizePairs;
+
+    fn parse_ref(&self, _: &clap::Command, arg: Option<&clap::Arg>, value: &OsStr) -> Result<SizePairs, clap::Error> {
+        let s = text(arg, value)?;
+        Pairs::check(s).map_err(|rule| invalid(arg, &format!("'{s}'"), rule))
+    }
+}
+
+/// The `--lognormal` value: the median, the geometric standard deviation
+/// and the number of classes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogNormalSpec {
+    /// Mass median diameter.
+    pub d50: f64,
+    /// Geometric standard deviation.
+    pub sigma: f64,
+    /// Number of classes.
+    pub classes: usize,
+}
+
+/// Classes of `--lognormal D50,SIGMA` without a third number (as in Python's
+/// `sizes={"d50": ..., "sigma": ...}`).
+pub const DEFAULT_LOGNORMAL_CLASSES: usize = 6;
+
+/// Parses `--lognormal D50,SIGMA[,CLASSES]` (numbers only: their rules are the core's).
+#[derive(Debug, Clone, Copy)]
+pub struct LogNormal;
+
+impl LogNormal {
+    /// The distribution, or the rule the text breaks.
+    fn check(s: &str) -> Result<LogNormalSpec, &'static str> {
+        const RULE: &str = "must be D50,SIGMA or D50,SIGMA,CLASSES, e.g. 0.6,1.2 or 0.6,1.2,6";
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        let (d50, sigma, classes) = match parts.as_slice() {
+            [d50, sigma] => (d50, sigma, None),
+            [d50, sigma, classes] => (d50, sigma, Some(classes)),
+            _ => return Err(RULE),
+        };
+        let classes = match classes {
+            Some(c) => c.parse().map_err(|_| "CLASSES must be a whole number from 1 to 16")?,
+            None => DEFAULT_LOGNORMAL_CLASSES,
+        };
+        Ok(LogNormalSpec { d50: d50.parse().map_err(|_| RULE)?, sigma: sigma.parse().map_err(|_| RULE)?, classes })
+    }
+}
+
+impl TypedValueParser for LogNormal {
+    type Value = LogNormalSpec;
+
+    fn parse_ref(
+        &self,
+        _: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<LogNormalSpec, clap::Error> {
+        let s = text(arg, value)?;
+        LogNormal::check(s).map_err(|rule| invalid(arg, &format!("'{s}'"), rule))
+    }
+}
+
 /// A count as a `usize` (counts are capped at `usize::MAX` by their parser).
 pub fn to_usize(n: u64) -> usize {
     usize::try_from(n).unwrap_or(usize::MAX)
@@ -192,6 +275,21 @@ mod tests {
         assert!(positive_rule(f64::NEG_INFINITY, 2.0, "").unwrap().contains("finite"));
         assert!(positive_rule(-1.0, 2.0, "").unwrap().contains("greater than 0"));
         assert!(positive_rule(1e-310, 2.0, "").unwrap().contains("subnormal"));
+    }
+
+    #[test]
+    fn size_pairs_and_lognormal_parse() {
+        assert_eq!(Pairs::check("0.8:0.3, 0.4:0.7"), Ok(SizePairs(vec![(0.8, 0.3), (0.4, 0.7)])));
+        assert_eq!(Pairs::check("0.6:1"), Ok(SizePairs(vec![(0.6, 1.0)])));
+        for bad in ["", "0.8", "0.8:0.3,", "0.8-0.3", "a:b", "0.8:0.3:1"] {
+            assert!(Pairs::check(bad).unwrap_err().contains("DIAMETER:FRACTION"), "{bad}");
+        }
+        assert_eq!(LogNormal::check("0.6,1.2"), Ok(LogNormalSpec { d50: 0.6, sigma: 1.2, classes: 6 }));
+        assert_eq!(LogNormal::check("0.6, 1.2, 4"), Ok(LogNormalSpec { d50: 0.6, sigma: 1.2, classes: 4 }));
+        assert!(LogNormal::check("0.6").unwrap_err().contains("D50,SIGMA"));
+        assert!(LogNormal::check("0.6,1.2,4,5").unwrap_err().contains("D50,SIGMA"));
+        assert!(LogNormal::check("0.6,1.2,4.5").unwrap_err().contains("CLASSES"));
+        assert!(LogNormal::check("0.6,x").unwrap_err().contains("D50,SIGMA"));
     }
 
     #[test]

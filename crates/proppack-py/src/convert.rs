@@ -9,9 +9,12 @@
 //! check: only what the Rust types cannot hold (a negative count) is
 //! checked here.
 
+use std::path::PathBuf;
+
 use numpy::{AllowTypeChange, PyArrayLikeDyn, PyUntypedArrayMethods};
-use proppack_core::TopRule;
+use proppack_core::analysis::{Axis, Region};
 use proppack_core::math::Real;
+use proppack_core::{LengthUnit, TopRule};
 use pyo3::exceptions::{PyOverflowError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyString};
@@ -116,6 +119,51 @@ pub fn fracture(value: &Bound<'_, PyAny>) -> PyResult<proppack_core::Fracture> {
         ));
     };
     Ok(proppack_core::Fracture::new(real("width", width)?, real("height", height)?, real("length", length)?))
+}
+
+/// A file path: a `str` or an `os.PathLike` (such as `pathlib.Path`).
+pub fn path(name: &str, value: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+    value.extract::<PathBuf>().map_err(|err| {
+        if err.is_instance_of::<PyTypeError>(value.py()) {
+            type_error(name, "a path (str or os.PathLike)", value)
+        } else {
+            err
+        }
+    })
+}
+
+/// A text argument (not bytes), for names and grades.
+pub fn text<'a>(name: &str, what: &str, value: &'a Bound<'_, PyAny>) -> PyResult<std::borrow::Cow<'a, str>> {
+    value.cast::<PyString>().map_err(|_| type_error(name, what, value))?.to_cow()
+}
+
+/// An axis: `"x"`, `"y"` or `"z"`.
+pub fn axis(value: &Bound<'_, PyAny>) -> PyResult<Axis> {
+    let names = Axis::ALL.map(Axis::name);
+    let name = choice("axis", value, &names)?;
+    Ok(Axis::ALL.into_iter().find(|a| a.name() == name).unwrap_or(Axis::X))
+}
+
+/// A length unit by its symbol: `"m"`, `"cm"`, `"mm"`, `"um"` (or `"µm"`), `"in"`, `"ft"`.
+pub fn length_unit(name: &str, value: &Bound<'_, PyAny>) -> PyResult<LengthUnit> {
+    let symbol = text(name, "a unit symbol such as 'mm'", value)?;
+    LengthUnit::from_symbol(&symbol).ok_or_else(|| {
+        let quoted: Vec<String> = LengthUnit::ALL.iter().map(|u| format!("'{}'", u.symbol())).collect();
+        invalid_input(value.py(), format!("{name} '{symbol}' is invalid: must be one of {}", quoted.join(", ")))
+    })
+}
+
+/// A sub-box `((x0, y0, z0), (x1, y1, z1))` of the fracture, as any `(2, 3)`
+/// array-like (its bounds are the core's to check).
+pub fn region(value: &Bound<'_, PyAny>) -> PyResult<Region> {
+    let array = float_array("region", value)?;
+    if array.shape() != [2, 3] {
+        let message =
+            format!("region has shape {}, expected (2, 3): ((x0, y0, z0), (x1, y1, z1))", shape_text(array.shape()));
+        return Err(invalid_input(value.py(), message));
+    }
+    let v: Vec<Real> = array.as_array().iter().copied().collect();
+    Ok(Region::new([v[0], v[1], v[2]], [v[3], v[4], v[5]]))
 }
 
 /// The rows of an `(n, N)` float array (or anything numpy converts to one).

@@ -4,18 +4,23 @@
 //! ```text
 //! ProppackError(Exception)
 //! ├── InvalidInputError(ProppackError, ValueError)   bad parameters, arrays or files' contents
+//! │   └── FormatError(InvalidInputError)             a malformed pack file (`path:line: ...`)
+//! ├── FileError(ProppackError, OSError)              a file cannot be opened, read or written
 //! └── CheckError(ProppackError)                      a pack breaks an invariant
 //! ```
 //!
-//! OS errors (a file that cannot be opened) become `ProppackError`, and so
-//! does a Rust panic: it is caught at every entry point by [`guard`], so
-//! none reaches Python as an abort or as pyo3's `PanicException` (a
-//! `BaseException` that `except Exception` would not catch).
+//! `FormatError` is an `InvalidInputError` (so also a `ValueError`): a
+//! malformed file is bad input, and `except InvalidInputError` keeps
+//! catching it. `FileError` is also an `OSError`, so `except OSError` catches
+//! a missing file as for `open()`. A Rust panic becomes `ProppackError`: it
+//! is caught at every entry point by [`guard`], so none reaches Python as an
+//! abort or as pyo3's `PanicException` (a `BaseException` that `except
+//! Exception` would not catch).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use proppack_core::{Error, Violations};
-use pyo3::exceptions::{PyException, PyValueError};
+use pyo3::exceptions::{PyException, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
@@ -23,12 +28,14 @@ use pyo3::types::{PyDict, PyTuple, PyType};
 static PROPPACK_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static INVALID_INPUT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 static CHECK_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static FILE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static FORMAT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
 
 /// Creates an exception class `proppack.<name>` with the given bases.
 ///
-/// Built with `type(name, bases, namespace)` because `InvalidInputError` has
-/// two bases, which pyo3's `create_exception!` cannot express; the other two
-/// are built the same way so all three look alike.
+/// Built with `type(name, bases, namespace)` because `InvalidInputError` and
+/// `FileError` have two bases, which pyo3's `create_exception!` cannot
+/// express; the others are built the same way so all of them look alike.
 fn new_exception<'py>(py: Python<'py>, name: &str, bases: &Bound<'py, PyTuple>, doc: &str) -> PyResult<Py<PyType>> {
     let namespace = PyDict::new(py);
     namespace.set_item("__module__", "proppack")?;
@@ -47,7 +54,7 @@ pub fn proppack_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
                 "ProppackError",
                 &bases,
                 "Base class of every error raised by proppack.\n\n\
-                 Raised as is for OS errors and for internal errors (a bug in proppack).",
+                 Raised as is only for internal errors (a bug in proppack).",
             )
         })
         .map(|class| class.bind(py))
@@ -85,6 +92,38 @@ pub fn check_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
         .map(|class| class.bind(py))
 }
 
+/// `proppack.FileError`: a file cannot be opened, read or written; also an `OSError`.
+pub fn file_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    FILE_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [proppack_error(py)?.clone(), py.get_type::<PyOSError>()])?;
+            new_exception(
+                py,
+                "FileError",
+                &bases,
+                "A file cannot be opened, read or written.\n\n\
+                 Also an ``OSError``. The message starts with the path and gives the operating system's reason.",
+            )
+        })
+        .map(|class| class.bind(py))
+}
+
+/// `proppack.FormatError`: a malformed pack file; an `InvalidInputError`.
+pub fn format_error(py: Python<'_>) -> PyResult<&Bound<'_, PyType>> {
+    FORMAT_ERROR
+        .get_or_try_init(py, || {
+            let bases = PyTuple::new(py, [invalid_input_error(py)?.clone()])?;
+            new_exception(
+                py,
+                "FormatError",
+                &bases,
+                "A pack file is malformed (a missing column, text in a number field, a truncated file, ...).\n\n\
+                 An ``InvalidInputError``, so also a ``ValueError``. The message is ``path:line: what is wrong``.",
+            )
+        })
+        .map(|class| class.bind(py))
+}
+
 /// Raises an exception of class `class` (from the getters above) with `message`.
 fn raise(class: PyResult<&Bound<'_, PyType>>, message: String) -> PyErr {
     match class {
@@ -101,7 +140,8 @@ pub fn invalid_input(py: Python<'_>, message: impl Into<String>) -> PyErr {
 /// The Python exception for a core error.
 pub fn from_core(py: Python<'_>, error: &Error) -> PyErr {
     match error {
-        Error::File { .. } => raise(proppack_error(py), error.to_string()),
+        Error::File { .. } => raise(file_error(py), error.to_string()),
+        Error::Parse { .. } => raise(format_error(py), error.to_string()),
         // Every other variant is bad input; the enum is non-exhaustive and
         // new variants (size distributions, ...) are expected to be too.
         _ => invalid_input(py, error.to_string()),
@@ -135,5 +175,7 @@ pub fn register(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add("ProppackError", proppack_error(py)?)?;
     module.add("InvalidInputError", invalid_input_error(py)?)?;
     module.add("CheckError", check_error(py)?)?;
+    module.add("FileError", file_error(py)?)?;
+    module.add("FormatError", format_error(py)?)?;
     Ok(())
 }

@@ -17,30 +17,39 @@
 //! Every entry point runs in `errors::guard`, so a Rust panic becomes
 //! `ProppackError`, never an abort; long work runs with the GIL released.
 
+mod analysis;
 mod convert;
 mod errors;
+mod files;
 mod options;
 mod packing;
 mod simulation;
 
+use numpy::IntoPyArray;
+use numpy::ndarray::Array1;
 use proppack_core::scene::DEFAULT_PARTICLE_LIMIT;
+use proppack_core::sizes::{GRADES, MAX_CLASSES};
 use proppack_core::{BottomLayer, CheckOptions, Options, Rule, Scene, Sizes, Wall};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::errors::{from_violations, guard};
+use crate::errors::{from_core, from_violations, guard};
 use crate::options::SimulateArgs;
 
 /// Builds a packing; the state dict of a `Packing` (see `proppack.simulate`).
 #[pyfunction]
-#[pyo3(signature = (*, width, height, length, diameter, seed, max_particles, bottom, top, particle_limit, progress))]
+#[pyo3(signature = (
+    *, width, height, length, diameter, grade, sizes, seed, max_particles, bottom, top, particle_limit, progress
+))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
     width: &Bound<'py, PyAny>,
     height: &Bound<'py, PyAny>,
     length: &Bound<'py, PyAny>,
-    diameter: &Bound<'py, PyAny>,
+    diameter: Option<&Bound<'py, PyAny>>,
+    grade: Option<&Bound<'py, PyAny>>,
+    sizes: Option<&Bound<'py, PyAny>>,
     seed: &Bound<'py, PyAny>,
     max_particles: Option<&Bound<'py, PyAny>>,
     bottom: &Bound<'py, PyAny>,
@@ -49,10 +58,42 @@ fn simulate<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(py, || {
-        let args = SimulateArgs { width, height, length, diameter, seed, max_particles, bottom, top, particle_limit };
+        let args = SimulateArgs {
+            width,
+            height,
+            length,
+            diameter,
+            grade,
+            sizes,
+            seed,
+            max_particles,
+            bottom,
+            top,
+            particle_limit,
+        };
         let (scene, options) = args.convert()?;
         let pack = simulation::run(py, &scene, &options, progress.map(Bound::unbind).as_ref())?;
         packing::to_state(py, pack)
+    })
+}
+
+/// The size classes of `diameter`, `grade` or `sizes` (see `proppack.size_classes`).
+#[pyfunction]
+#[pyo3(signature = (*, diameter=None, grade=None, sizes=None))]
+fn size_classes<'py>(
+    py: Python<'py>,
+    diameter: Option<&Bound<'py, PyAny>>,
+    grade: Option<&Bound<'py, PyAny>>,
+    sizes: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    guard(py, || {
+        let classes = options::sizes(diameter, grade, sizes)?.classes().map_err(|e| from_core(py, &e))?;
+        let out = PyDict::new(py);
+        out.set_item("sauter_diameter", classes.sauter_diameter())?;
+        out.set_item("diameters", Array1::from_vec(classes.diameters).into_pyarray(py))?;
+        out.set_item("number_fractions", Array1::from_vec(classes.number_fractions).into_pyarray(py))?;
+        out.set_item("mass_fractions", Array1::from_vec(classes.mass_fractions).into_pyarray(py))?;
+        Ok(out)
     })
 }
 
@@ -148,6 +189,9 @@ fn _proppack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(inspect, m)?)?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(size_classes, m)?)?;
+    analysis::register(m)?;
+    files::register(m)?;
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("RULE_NAMES", PyTuple::new(py, Rule::ALL.map(Rule::name))?)?;
@@ -156,5 +200,8 @@ fn _proppack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TOP_NAMES", PyTuple::new(py, convert::TOP_NAMES)?)?;
     m.add("PROGRESS_INTERVAL", proppack_core::packing::PROGRESS_INTERVAL)?;
     m.add("DEFAULT_PARTICLE_LIMIT", DEFAULT_PARTICLE_LIMIT)?;
+    m.add("GRADES", PyTuple::new(py, GRADES)?)?;
+    m.add("MAX_CLASSES", MAX_CLASSES)?;
+    m.add("DEFAULT_LOGNORMAL_CLASSES", options::DEFAULT_LOGNORMAL_CLASSES)?;
     Ok(())
 }

@@ -2,8 +2,8 @@
 //!
 //! The state is a dict of numpy arrays and plain values (see
 //! [`to_state`]); the pure-Python class in `proppack/_packing.py` holds it.
-//! Functions that need a core pack (check, and later analysis and file
-//! output) rebuild one from the Python object with [`from_python`].
+//! Functions that need a core pack (check, analysis, file output) rebuild
+//! one from the Python object with [`from_python`].
 
 use numpy::IntoPyArray;
 use numpy::ndarray::{Array1, Array2};
@@ -36,7 +36,9 @@ pub const fn stop_name(stop: StopReason) -> &'static str {
 }
 
 /// The state of a Python `Packing`: `box`, `centers`, `radii`, `rules`,
-/// `supports`, `top` and `summary`. Arrays are moved into numpy, not copied.
+/// `supports`, `top` and `summary` (with `classes`, a list of dicts: the
+/// requested and achieved fractions of each size class). Arrays are moved
+/// into numpy, not copied.
 pub fn to_state(py: Python<'_>, pack: Packing) -> PyResult<Bound<'_, PyDict>> {
     let n = pack.len();
     let f = pack.fracture;
@@ -54,6 +56,18 @@ pub fn to_state(py: Python<'_>, pack: Packing) -> PyResult<Bound<'_, PyDict>> {
     summary.set_item("seed", s.seed)?;
     summary.set_item("seed_dependent", s.seed_dependent)?;
     summary.set_item("stop", stop_name(s.stop))?;
+    let classes = PyList::empty(py);
+    for c in &s.classes {
+        let item = PyDict::new(py);
+        item.set_item("diameter", c.diameter)?;
+        item.set_item("requested_number_fraction", c.requested_number_fraction)?;
+        item.set_item("requested_mass_fraction", c.requested_mass_fraction)?;
+        item.set_item("count", c.count)?;
+        item.set_item("number_fraction", c.number_fraction)?;
+        item.set_item("mass_fraction", c.mass_fraction)?;
+        classes.append(item)?;
+    }
+    summary.set_item("classes", classes)?;
 
     let state = PyDict::new(py);
     state.set_item("box", (f.width, f.height, f.length))?;

@@ -7,6 +7,7 @@ mod check;
 mod flags;
 mod render;
 mod simulate;
+mod sizes;
 
 use std::path::Path;
 use std::process::{Command, Output};

@@ -1,0 +1,169 @@
+"""``proppack.analyze`` and ``proppack.plot_profiles``: everything about a pack in one dict, and its picture."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Optional, Union
+
+import numpy as np
+
+from . import _proppack
+from ._packing import Packing
+
+__all__ = ["analyze", "plot_profiles"]
+
+# The serialised names of the core's length units, and their symbols.
+_UNIT_SYMBOLS = {
+    "metre": "m",
+    "centimetre": "cm",
+    "millimetre": "mm",
+    "micrometre": "um",
+    "inch": "in",
+    "foot": "ft",
+}
+
+
+def analyze(
+    pack: Packing,
+    *,
+    unit: str = "mm",
+    bulk_margin: float = 2.0,
+    profile_bin: Optional[float] = None,
+    contact_tolerance: Optional[float] = None,
+) -> Dict[str, Any]:
+    """Porosities, profiles, contacts, permeability and conductivity of a pack.
+
+    The dict is the core's report, with the same keys as ``proppack analyze
+    --json`` prints; numbers are floats and ints, undefined ones ``None``,
+    and the profiles and the coordination histogram numpy arrays. Every step
+    is exact and ``O(n)``; the GIL is released while it runs.
+
+    Parameters
+    ----------
+    pack : Packing
+        Any pack (simulated, read from a file or built from arrays).
+    unit : str, optional
+        The unit of the pack's lengths, for the permeability in m^2 and
+        darcy and the conductivity: ``"mm"`` (default), ``"cm"``, ``"m"``,
+        ``"um"``, ``"in"`` or ``"ft"``.
+    bulk_margin : float, optional
+        The bulk region lies this many Sauter mean diameters from every side
+        wall, the floor and the top of the pack (default 2).
+    profile_bin : float, optional
+        Bin width of the profiles, in the pack's unit (default a twentieth of
+        the Sauter mean diameter).
+    contact_tolerance : float, optional
+        Surfaces closer than this fraction of the largest diameter touch
+        (default 1e-6).
+
+    Returns
+    -------
+    dict
+        - ``count``, ``fracture`` (``width``, ``height``, ``length``),
+          ``length_unit`` (``"millimetre"``, ...), ``top_of_pack``;
+        - ``diameters``: ``min``, ``max``, ``mean``, ``sauter`` (``None`` for
+          an empty pack);
+        - ``porosity``: ``whole_box``, ``pack`` (floor to the top of the
+          pack), ``bulk``, their regions (``{"lo": [x, y, z], "hi": [...]}``)
+          and ``bulk_margin_diameters``;
+        - ``profiles``: ``x``, ``y``, ``z``, each with ``axis``,
+          ``bin_width`` and arrays ``edges`` (``k + 1``), ``centers`` and
+          ``porosity`` (``k``);
+        - ``contacts``: ``tolerance``, ``sphere_contacts``,
+          ``wall_contacts``, ``histogram`` (int64 array: spheres with each
+          coordination number), ``mean_coordination``,
+          ``bulk_mean_coordination``, ``isolated``;
+        - ``permeability``: ``pack`` and ``bulk``, each ``None`` or a dict of
+          the Kozeny-Carman ``k = d32^2 eps^3 / (180 (1 - eps)^2)`` from that
+          porosity: ``porosity``, ``diameter_m``, ``width_m``, ``m2``,
+          ``darcy``, ``millidarcy``, ``conductivity_md_ft`` and
+          ``conductivity_d_cm`` (``k`` times the fracture width).
+
+    Raises
+    ------
+    InvalidInputError
+        A negative margin, bin width or tolerance, or an unknown unit.
+
+    Examples
+    --------
+    >>> import proppack
+    >>> pack = proppack.simulate(4.0, 4.0, 4.0, 0.6, seed=1)
+    >>> report = proppack.analyze(pack)
+    >>> 0 < report["porosity"]["bulk"] < report["porosity"]["whole_box"] < 1
+    True
+    >>> report["permeability"]["bulk"]["darcy"] > 0
+    True
+    """
+    report: Dict[str, Any] = json.loads(
+        _proppack.analyze(
+            pack, unit=unit, bulk_margin=bulk_margin, profile_bin=profile_bin, contact_tolerance=contact_tolerance
+        )
+    )
+    for profile in report["profiles"].values():
+        for key in ("edges", "centers", "porosity"):
+            profile[key] = np.asarray(profile[key], dtype=np.float64)
+    contacts = report["contacts"]
+    contacts["histogram"] = np.asarray(contacts["histogram"], dtype=np.int64)
+    return report
+
+
+def plot_profiles(
+    pack_or_report: Union[Packing, Dict[str, Any]],
+    path: Union[str, "os.PathLike[str]", None] = None,
+) -> Any:
+    """Plot the porosity profiles along x, y and z (needs matplotlib).
+
+    One panel per axis, the exact slab porosity against the position, with
+    the bulk porosity dashed and the whole-pack porosity dotted: the wall
+    effect shows as the oscillations near ``x = 0`` and ``x = width``.
+
+    Parameters
+    ----------
+    pack_or_report : Packing or dict
+        A pack (analysed with the defaults of :func:`analyze`) or a report
+        from :func:`analyze`.
+    path : str or os.PathLike, optional
+        Save the figure there (PNG, or any format matplotlib knows by the
+        extension).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (made without pyplot, so no window opens).
+
+    Raises
+    ------
+    ImportError
+        matplotlib is not installed (``pip install 'proppack[plot]'``).
+    """
+    try:
+        from matplotlib.figure import Figure
+    except ImportError as err:
+        raise ImportError(
+            "proppack.plot_profiles needs matplotlib, which is not installed: "
+            "pip install matplotlib (or pip install 'proppack[plot]')"
+        ) from err
+    report = analyze(pack_or_report) if isinstance(pack_or_report, Packing) else pack_or_report
+    unit = _UNIT_SYMBOLS.get(str(report.get("length_unit", "")), "")
+    porosity = report["porosity"]
+    figure = Figure(figsize=(8.0, 8.5), layout="constrained")
+    axes = figure.subplots(3, 1)
+    names = {"x": "x (across the width)", "y": "y (along the height)", "z": "z (deposition direction)"}
+    for ax, axis in zip(axes, ("x", "y", "z")):
+        profile = report["profiles"][axis]
+        ax.plot(profile["centers"], profile["porosity"], color="tab:blue", lw=1.2, label="slab porosity")
+        if porosity.get("bulk") is not None:
+            ax.axhline(porosity["bulk"], color="tab:orange", ls="--", lw=1.2, label=f"bulk {porosity['bulk']:.4f}")
+        if porosity.get("pack") is not None:
+            ax.axhline(porosity["pack"], color="tab:gray", ls=":", lw=1.2, label=f"whole pack {porosity['pack']:.4f}")
+        ax.set_xlim(float(profile["edges"][0]), float(profile["edges"][-1]))
+        ax.set_ylim(0.0, 1.0)
+        ax.set_xlabel(f"{names[axis]} [{unit}]" if unit else names[axis])
+        ax.set_ylabel("porosity")
+        ax.grid(True, color="0.9")
+    axes[0].legend(loc="upper center", ncol=3, fontsize="small")
+    figure.suptitle(f"Porosity profiles of {report['count']:,} spheres")
+    if path is not None:
+        figure.savefig(os.fspath(path), dpi=100)
+    return figure

@@ -1,0 +1,74 @@
+"""``proppack.read``: packs from CSV, VTK PolyData, LAMMPS data and extended XYZ files."""
+
+from __future__ import annotations
+
+import os
+from typing import Optional, Sequence, Union
+
+from . import _proppack
+from ._packing import Packing
+
+__all__ = ["read"]
+
+
+def read(
+    path: Union[str, "os.PathLike[str]"],
+    box: Optional[Sequence[float]] = None,
+    *,
+    unit: Optional[str] = None,
+    file_unit: Optional[str] = None,
+) -> Packing:
+    """Read a pack file; the extension picks the format.
+
+    Reads ``.csv`` (columns ``x, y, z`` and ``r`` or ``radius``, optional
+    ``rule``), ``.vtp`` (VTK PolyData with point data ``radius`` or
+    ``diameter``), ``.data``/``.lmp`` (LAMMPS/LIGGGHTS ``atom_style
+    sphere``) and ``.xyz`` (extended XYZ), written by proppack
+    (:meth:`Packing.write`) or by other tools. Files written by proppack read
+    back bit for bit.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    box : sequence of 3 floats, optional
+        ``(width, height, length)`` of the box ``[0, W] x [0, H] x [0, L]``.
+        Overrides a box stored in the file (VTP, LAMMPS and XYZ files written
+        by proppack store theirs). Without it, the file's box is used, or for
+        files without one (CSV) the smallest box at the origin that holds
+        every sphere, ``[0, max(x + r)] x ...``: give the real box to check
+        or analyse such a pack.
+    unit : str, optional
+        LAMMPS data files only: the unit to give the pack's lengths in,
+        ``"mm"`` (default), ``"m"``, ``"cm"`` or ``"um"``.
+    file_unit : str, optional
+        LAMMPS data files only: the unit of a file that does not state one
+        in its title line (files by other tools); default ``"m"``.
+
+    Returns
+    -------
+    Packing
+        With the file's rules (``"imported"`` where it stores none), no
+        recorded supports (all ``-1``), ``stop == "imported"``.
+
+    Raises
+    ------
+    FileError
+        The file cannot be opened or read (also an ``OSError``).
+    FormatError
+        The file is malformed; the message is ``path:line: what is wrong``
+        (an ``InvalidInputError``, so also a ``ValueError``).
+    InvalidInputError
+        An unknown extension, an invalid box, or a LAMMPS option for another format.
+
+    Examples
+    --------
+    >>> import os, tempfile, proppack
+    >>> path = os.path.join(tempfile.mkdtemp(), "two.csv")
+    >>> with open(path, "w") as f:
+    ...     _ = f.write("x,y,z,r\\n0.5,0.5,0.5,0.5\\n1.5,0.5,0.5,0.5\\n")
+    >>> pack = proppack.read(path)
+    >>> pack.n, pack.box
+    (2, (2.0, 1.0, 1.0))
+    """
+    return Packing._from_state(_proppack.read(path, box, unit=unit, file_unit=file_unit))

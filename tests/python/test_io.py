@@ -1,0 +1,199 @@
+"""Pack files: write/read round trips for every format, a real VTK reader, units, errors."""
+
+import os
+import pathlib
+
+import numpy as np
+import numpy.testing as npt
+import pytest
+
+import proppack
+
+FORMATS = ["csv", "vtp", "data", "lmp", "xyz"]
+
+
+@pytest.fixture(scope="module")
+def graded_pack():
+    return proppack.simulate(4.0, 4.0, 4.0, grade="20/40", seed=2)
+
+
+def assert_same_spheres(a, b):
+    """Centres, radii, rules and box equal bit for bit."""
+    for name in ("centers", "radii", "rules"):
+        x, y = getattr(a, name), getattr(b, name)
+        assert x.dtype == y.dtype and x.shape == y.shape, name
+        npt.assert_array_equal(x, y, err_msg=name)
+    assert np.array_equal(a.centers.view(np.uint64), b.centers.view(np.uint64))
+    assert np.array_equal(a.radii.view(np.uint64), b.radii.view(np.uint64))
+    assert a.box == b.box
+
+
+@pytest.mark.parametrize("ext", FORMATS)
+def test_round_trip_is_bit_exact(ext, tmp_path, small_pack, graded_pack):
+    for pack in (small_pack, graded_pack):
+        path = tmp_path / f"pack.{ext}"
+        pack.write(path)
+        # CSV holds no box: give it; the others store theirs.
+        back = proppack.read(path, box=pack.box if ext == "csv" else None)
+        assert_same_spheres(pack, back)
+        assert back.stop == "imported" and back.summary["classes"] == []
+        npt.assert_array_equal(back.supports, -1)
+        # The checker finds the supports from the contacts itself.
+        back.check()
+
+
+def test_csv_without_a_box_infers_the_smallest_one(tmp_path, small_pack):
+    path = tmp_path / "pack.csv"
+    small_pack.write(str(path))
+    back = proppack.read(str(path))
+    top = small_pack.centers + small_pack.radii[:, None]
+    assert back.box == tuple(float(v) for v in top.max(axis=0))
+    assert all(b <= s for b, s in zip(back.box, small_pack.box))
+
+
+def test_csv_has_the_documented_header(tmp_path, small_pack):
+    path = tmp_path / "pack.csv"
+    small_pack.write(path)
+    lines = path.read_text().splitlines()
+    assert lines[0] == "x,y,z,r,rule"
+    assert len(lines) == small_pack.n + 1
+    table = np.loadtxt(path, delimiter=",", skiprows=1, usecols=(0, 1, 2, 3))
+    npt.assert_array_equal(table[:, :3], small_pack.centers)
+    npt.assert_array_equal(table[:, 3], small_pack.radii)
+
+
+def test_box_argument_overrides_the_file(tmp_path, small_pack):
+    path = tmp_path / "pack.vtp"
+    small_pack.write(path)
+    assert proppack.read(path, box=(5.0, 6.0, 7.0)).box == (5.0, 6.0, 7.0)
+
+
+def test_lammps_units_and_density(tmp_path, small_pack):
+    path = tmp_path / "pack.data"
+    small_pack.write(path, file_unit="cm", density=2.65)
+    text = path.read_text()
+    assert "lengths in cm" in text and "density 2.65" in text
+    assert f"{small_pack.n} atoms" in text
+    assert_same_spheres(small_pack, proppack.read(path))
+    # Read in metres: the same numbers, shifted by 1e-3 exactly as text.
+    in_m = proppack.read(path, unit="m")
+    npt.assert_allclose(in_m.centers, small_pack.centers * 1e-3, rtol=1e-15)
+    # The default: SI.
+    small_pack.write(path)
+    assert "lengths in m" in path.read_text()
+
+
+def test_vtp_is_read_by_vtk(tmp_path, graded_pack):
+    vtk = pytest.importorskip("vtk", reason="the VTK reader test needs `pip install vtk` (scripts/test.sh installs it)")
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    path = tmp_path / "pack.vtp"
+    graded_pack.write(path)
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(str(path))
+    reader.Update()
+    data = reader.GetOutput()
+    assert data.GetNumberOfPoints() == graded_pack.n
+    npt.assert_array_equal(vtk_to_numpy(data.GetPoints().GetData()), graded_pack.centers)
+    radius = data.GetPointData().GetArray("radius")
+    assert radius is not None and radius.GetNumberOfTuples() == graded_pack.n
+    npt.assert_array_equal(vtk_to_numpy(radius), graded_pack.radii)
+    rule = data.GetPointData().GetArray("rule")
+    npt.assert_array_equal(vtk_to_numpy(rule), graded_pack.rules)
+
+
+def test_missing_file_is_a_file_error_and_an_os_error(tmp_path):
+    path = tmp_path / "nope.csv"
+    with pytest.raises(proppack.FileError) as info:
+        proppack.read(path)
+    assert isinstance(info.value, OSError) and isinstance(info.value, proppack.ProppackError)
+    assert not isinstance(info.value, ValueError)
+    assert str(info.value).startswith(str(path)) and "No such file" in str(info.value)
+    with pytest.raises(OSError):
+        proppack.read(path)
+
+
+def test_unwritable_path_is_a_file_error(tmp_path, small_pack):
+    with pytest.raises(proppack.FileError, match="nowhere"):
+        small_pack.write(tmp_path / "nowhere" / "pack.csv")
+
+
+@pytest.mark.parametrize(
+    "name, text, words",
+    [
+        ("bad.csv", "x,y,z,r\n1,1,abc,1\n", ["bad.csv:2:", "column z", "'abc' is not a number"]),
+        ("short.csv", "x,y,z\n1,1,1\n", ["short.csv:1:", "no column 'r'"]),
+        ("empty.xyz", "", ["empty.xyz:"]),
+        ("bad.vtp", "<VTKFile>\n<Poly", ["bad.vtp:"]),
+        ("bad.data", "title\n\n2 atoms\n", ["bad.data:"]),
+    ],
+)
+def test_malformed_file_is_a_format_error_with_path_and_line(tmp_path, name, text, words):
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(proppack.FormatError) as info:
+        proppack.read(path)
+    assert isinstance(info.value, proppack.InvalidInputError) and isinstance(info.value, ValueError)
+    message = str(info.value)
+    assert message.startswith(str(path))
+    for word in words:
+        assert word in message, (word, message)
+
+
+def test_unknown_extension_is_invalid_input(tmp_path, small_pack):
+    with pytest.raises(proppack.InvalidInputError, match=r"extension '\.txt' is not a known pack format"):
+        small_pack.write(tmp_path / "pack.txt")
+    with pytest.raises(proppack.InvalidInputError, match="no extension"):
+        proppack.read(tmp_path / "pack")
+    assert not (tmp_path / "pack.txt").exists()
+
+
+@pytest.mark.parametrize("option", [dict(density=3.0), dict(unit="m"), dict(file_unit="cm")])
+def test_lammps_options_for_another_format_are_refused(tmp_path, small_pack, option):
+    with pytest.raises(proppack.InvalidInputError, match="LAMMPS data files"):
+        small_pack.write(tmp_path / "pack.csv", **option)
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, words",
+    [
+        (dict(density=-1.0), proppack.InvalidInputError, ["density -1", "greater than 0"]),
+        (dict(file_unit="km"), proppack.InvalidInputError, ["file_unit 'km'", "'mm'"]),
+        (dict(file_unit="in"), proppack.InvalidInputError, ["metric units only"]),
+        (dict(density="heavy"), TypeError, ["density", "real number"]),
+    ],
+)
+def test_bad_lammps_options(tmp_path, small_pack, kwargs, error, words):
+    with pytest.raises(error) as info:
+        small_pack.write(tmp_path / "pack.data", **kwargs)
+    for word in words:
+        assert word in str(info.value), (word, str(info.value))
+
+
+def test_paths_may_be_str_or_pathlike(tmp_path, small_pack):
+    for path in (str(tmp_path / "a.xyz"), tmp_path / "b.xyz", pathlib.PurePath(tmp_path / "c.xyz")):
+        small_pack.write(path)
+        assert proppack.read(path).n == small_pack.n
+    with pytest.raises(TypeError, match="path must be a path"):
+        small_pack.write(12)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="path must be a path"):
+        proppack.read(None)  # type: ignore[arg-type]
+
+
+def test_bad_box_for_read(tmp_path, small_pack):
+    path = tmp_path / "pack.csv"
+    small_pack.write(path)
+    with pytest.raises(proppack.InvalidInputError, match="box has 2 sides"):
+        proppack.read(path, box=(1.0, 2.0))
+    with pytest.raises(proppack.InvalidInputError, match="width"):
+        proppack.read(path, box=(-1.0, 2.0, 3.0))
+
+
+def test_read_pack_from_another_tool(tmp_path):
+    path = tmp_path / "other.csv"
+    path.write_text("id,radius,z,y,x\n1,0.5,0.5,0.5,0.5\n2,0.5,0.5,0.5,1.5\n")
+    pack = proppack.read(path, box=(2.0, 1.0, 1.0))
+    npt.assert_array_equal(pack.centers, [[0.5, 0.5, 0.5], [1.5, 0.5, 0.5]])
+    npt.assert_array_equal(pack.rules, proppack.RULE_NAMES.index("imported"))
+    pack.check()
+    assert os.path.exists(path)
