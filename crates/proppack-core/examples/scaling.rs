@@ -4,8 +4,9 @@
 //!
 //! Each size runs in a fresh child process (so its peak resident memory,
 //! VmHWM, belongs to that size alone), `runs` times (default 3); the table
-//! reports the median time, spheres per second, bytes per sphere of peak
-//! memory, and the accuracy of the pack (checker). The boxes are slices of a
+//! reports the median time, spheres per second, bytes per sphere (the growth
+//! of the peak resident memory during `simulate`, over the sphere count),
+//! and the accuracy of the pack (checker). The boxes are slices of a
 //! 5 mm wide fracture (d = 0.6 mm) whose length sets the size; a CSV copy
 //! of the table follows the markdown.
 
@@ -71,7 +72,9 @@ fn main() {
             .collect();
         samples.sort_by(|a, b| a[1].total_cmp(&b[1]));
         let median = samples[samples.len() / 2].clone();
-        let peak = samples.iter().map(|s| s[2]).fold(0.0, f64::max);
+        // Memory of the simulation itself: the growth of the high-water mark
+        // of resident memory during `simulate` (the process baseline apart).
+        let peak = samples.iter().map(|s| s[2] - s[3]).fold(0.0, f64::max);
         rows.push((target, median, peak));
     }
     println!(
@@ -100,7 +103,7 @@ fn main() {
     let sxy = pts.iter().map(|p| p.0 * p.1).sum::<f64>();
     let slope = (k * sxy - sx * sy) / (k * sxx - sx * sx);
     println!("\nfitted exponent: time ~ N^{slope:.3}");
-    println!("\ncsv\nspheres,seconds,peak_bytes");
+    println!("\ncsv\nspheres,seconds,peak_bytes_growth");
     for (_, m, peak) in &rows {
         println!("{},{},{}", m[0], m[1], peak);
     }

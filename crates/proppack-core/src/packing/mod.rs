@@ -116,7 +116,16 @@ pub fn simulate_with(
     // The run is over either way; a break here has nothing left to stop.
     let _ = (engine.observer)(Progress { placed: count, estimated_total: count });
     let centers: Vec<Point> = engine.centers.iter().map(|&c| c * unit).collect();
-    let radii: Vec<Real> = engine.radii.iter().map(|&r| r * unit).collect();
+    // Each internal radius is exactly its class's `0.5 d / unit`; give back
+    // exactly `0.5 d` (not `(0.5 d / unit) * unit`, which can differ by an ulp).
+    let radii: Vec<Real> = engine
+        .radii
+        .iter()
+        .map(|&r| {
+            let class = engine.classes.iter().position(|c| c.radius == r);
+            class.map_or(r * unit, |i| 0.5 * sizes.diameters[i])
+        })
+        .collect();
     let fracture = scene.fracture;
     let summary = Summary {
         count,

@@ -133,7 +133,7 @@ fn golden_checksum_of_a_small_pack() {
     let pack = valid(&Scene::new(3.1, 4.3, 3.7, 0.6), &Options::with_seed(8));
     let graded = valid(&Scene::with_sizes(3.0, 4.0, 3.0, Sizes::Grade("20/40".into())), &Options::with_seed(8));
     assert_eq!((pack.len(), fingerprint(&pack)), (218, 16_681_906_059_090_232_324), "single-size golden");
-    assert_eq!((graded.len(), fingerprint(&graded)), (215, 8_799_589_742_794_177_162), "graded golden");
+    assert_eq!((graded.len(), fingerprint(&graded)), (215, 168_811_351_439_812_794), "graded golden");
 }
 
 /// One million spheres through the checker. Slow in debug builds: run with
