@@ -78,7 +78,7 @@ fn main() {
         rows.push((target, median, peak));
     }
     println!(
-        "| target | spheres | median time (s) | spheres/s | us/sphere | peak RSS (MB) | peak bytes/sphere | max overlap (d) | suspended | solid fraction |"
+        "| target | spheres | median time (s) | spheres/s | us/sphere | peak RSS growth (MB) | bytes/sphere | max overlap (d) | suspended | solid fraction |"
     );
     println!("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for (target, m, peak) in &rows {
