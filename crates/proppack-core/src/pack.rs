@@ -414,9 +414,10 @@ impl Packing {
 
 /// Total sphere volume over box volume.
 pub(crate) fn solid_fraction(fracture: &Fracture, radii: &[Real]) -> Real {
-    // fold from +0.0: an empty f64 sum() is -0.0.
-    let solid = radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r).fold(0.0, |a, v| a + v);
-    solid / fracture.volume()
+    // Each term relative to the box sides, so that nothing overflows; fold
+    // from +0.0 (an empty f64 sum() is -0.0).
+    let [w, h, l] = fracture.size();
+    radii.iter().map(|r| 4.0 / 3.0 * std::f64::consts::PI * (r / w) * (r / h) * (r / l)).fold(0.0, |a, v| a + v)
 }
 
 #[cfg(test)]

@@ -211,6 +211,9 @@ impl Options {
 /// tolerance of 1e-9 d.
 pub const MAX_SIDE_IN_DIAMETERS: Real = 1e6;
 
+/// Largest accepted [`Options::particle_limit`]: sphere indices are stored in 32 bits.
+pub const MAX_PARTICLE_LIMIT: usize = 4_000_000_000;
+
 /// Largest ratio of the largest to the smallest diameter. The neighbour grid
 /// is sized for the largest spheres, so a cell holds about ratio^3 of the
 /// smallest; beyond 50 queries would slow down by the cube of the ratio.
@@ -226,11 +229,12 @@ pub(crate) const PEAK_BYTES_PER_SPHERE: Real = 120.0;
 
 /// Rough number of spheres the scene will hold (for limits and progress).
 pub(crate) fn estimate_count(fracture: &Fracture, classes: &SizeClasses) -> Real {
+    // In units of the largest diameter, so that no product overflows.
     let d = classes.max_diameter();
     // A wall spoils about a quarter diameter of packing next to it.
-    let shrink = |side: Real| (side - 0.25 * d).max(d);
-    ESTIMATE_SOLID_FRACTION * shrink(fracture.width) * shrink(fracture.height) * shrink(fracture.length)
-        / classes.mean_volume()
+    let shrink = |side: Real| (side / d - 0.25).max(1.0);
+    let mean_volume = classes.mean_volume_in(d);
+    ESTIMATE_SOLID_FRACTION * shrink(fracture.width) * shrink(fracture.height) * shrink(fracture.length) / mean_volume
 }
 
 /// Validates a scene and its options; returns the size classes and the
@@ -281,7 +285,15 @@ pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<(SizeClasses,
     // capped even when `max_particles` would stop the run early.
     let floor = estimate_count(&Fracture::new(scene.fracture.width, scene.fracture.height, d), &classes);
     let estimate = options.max_particles.map_or(full, |m| full.min(m as Real)).max(floor.min(full));
-    if estimate > options.particle_limit as Real {
+    if options.particle_limit > MAX_PARTICLE_LIMIT {
+        return Err(Error::InvalidParameter {
+            name: "particle_limit",
+            value: options.particle_limit as Real,
+            rule: "must be at most 4e9 (sphere indices are 32-bit)",
+        });
+    }
+    // (Written to refuse NaN too.)
+    if !(estimate <= options.particle_limit as Real) {
         return Err(Error::TooManyParticles {
             estimate,
             bytes_estimate: estimate * PEAK_BYTES_PER_SPHERE,

@@ -132,7 +132,20 @@ impl SizeClasses {
 
     /// Mean sphere volume over the number distribution.
     pub fn mean_volume(&self) -> Real {
-        self.diameters.iter().zip(&self.number_fractions).map(|(d, f)| f * std::f64::consts::PI / 6.0 * d * d * d).sum()
+        self.mean_volume_in(1.0)
+    }
+
+    /// Mean sphere volume in units of `unit^3` (computed without overflow
+    /// for diameters near the unit).
+    pub(crate) fn mean_volume_in(&self, unit: Real) -> Real {
+        self.diameters
+            .iter()
+            .zip(&self.number_fractions)
+            .map(|(d, f)| {
+                let x = d / unit;
+                f * std::f64::consts::PI / 6.0 * x * x * x
+            })
+            .sum()
     }
 
     /// The Sauter mean diameter d32 = sum n d^3 / sum n d^2.
@@ -157,12 +170,15 @@ impl SizeClasses {
 /// assert!((n[1] / n[0] - 8.0).abs() < 1e-12);
 /// ```
 pub fn number_fractions_from_mass(diameters: &[Real], mass: &[Real]) -> Vec<Real> {
-    normalised(&diameters.iter().zip(mass).map(|(d, m)| m / (d * d * d)).collect::<Vec<_>>())
+    // Relative to the largest diameter, so that d^3 neither overflows nor underflows.
+    let d_max = diameters.iter().copied().fold(0.0, Real::max);
+    normalised(&diameters.iter().zip(mass).map(|(d, m)| m / (d / d_max).powi(3)).collect::<Vec<_>>())
 }
 
 /// Mass fractions from number fractions: `m_i ~ n_i d_i^3`, normalised.
 pub fn mass_fractions_from_number(diameters: &[Real], number: &[Real]) -> Vec<Real> {
-    normalised(&diameters.iter().zip(number).map(|(d, n)| n * d * d * d).collect::<Vec<_>>())
+    let d_max = diameters.iter().copied().fold(0.0, Real::max);
+    normalised(&diameters.iter().zip(number).map(|(d, n)| n * (d / d_max).powi(3)).collect::<Vec<_>>())
 }
 
 fn normalised(values: &[Real]) -> Vec<Real> {
@@ -229,6 +245,11 @@ fn from_sieves(openings: &[Real], retained: &[Real]) -> Result<SizeClasses, Erro
             reason: format!("sieve openings {openings:?} must decrease strictly (coarsest first)"),
         });
     }
+    if openings.len() < 2 {
+        return Err(Error::InvalidSize {
+            reason: format!("a sieve analysis needs at least two openings, got {}", openings.len()),
+        });
+    }
     if retained.len() + 1 != openings.len() {
         return Err(Error::LengthMismatch {
             name: "retained",
@@ -243,6 +264,11 @@ fn from_sieves(openings: &[Real], retained: &[Real]) -> Result<SizeClasses, Erro
 
 fn from_mass(diameters: &[Real], mass: &[Real]) -> Result<SizeClasses, Error> {
     let number = number_fractions_from_mass(diameters, mass);
+    if number.iter().any(|n| !n.is_finite()) {
+        return Err(Error::InvalidSize {
+            reason: format!("diameters {diameters:?} are too far apart to weigh against each other in f64"),
+        });
+    }
     build(diameters, &number)
 }
 
@@ -258,6 +284,9 @@ fn build(diameters: &[Real], number: &[Real]) -> Result<SizeClasses, Error> {
             Some(last) if last.0 == d => last.1 += n,
             _ => merged.push((d, n)),
         }
+    }
+    if merged.is_empty() {
+        return Err(Error::InvalidSize { reason: "no size class has a positive fraction".into() });
     }
     if merged.len() > MAX_CLASSES {
         return Err(Error::InvalidSize {
@@ -402,5 +431,22 @@ mod tests {
         assert!((ln.mass_fractions[0] - ln.mass_fractions[5]).abs() < 1e-12);
         assert!(Sizes::LogNormal { d50: 0.6, sigma: 1.0, classes: 6 }.classes().is_err());
         assert!(Sizes::LogNormal { d50: 0.6, sigma: 1.2, classes: 17 }.classes().is_err());
+        assert!(
+            Sizes::Sieve { openings: vec![0.6], retained: vec![] }.classes().unwrap_err().to_string().contains("two")
+        );
+    }
+
+    #[test]
+    fn extreme_diameters_keep_their_classes() {
+        let big = Sizes::Discrete { diameters: vec![1e200, 1e199], fractions: vec![1.0, 1.0], basis: Basis::Mass };
+        let c = big.classes().unwrap();
+        assert_eq!(c.diameters.len(), 2);
+        assert!(c.number_fractions.iter().all(|f| f.is_finite()));
+        let apart = Sizes::Discrete { diameters: vec![1e200, 1.0], fractions: vec![1.0, 1.0], basis: Basis::Mass };
+        assert!(apart.classes().is_err());
+        let lone = Sizes::Discrete { diameters: vec![1e200], fractions: vec![1.0], basis: Basis::Mass };
+        assert_eq!(lone.classes().unwrap().diameters, vec![1e200]);
+        let none = Sizes::Discrete { diameters: vec![0.5], fractions: vec![0.0], basis: Basis::Number };
+        assert!(none.classes().is_err());
     }
 }

@@ -12,8 +12,9 @@
 //!    x = 0, y = height, x = width. An edge with one corner missing is a
 //!    touching row from the corner that is there.
 //! 3. Inward filling: candidates on the floor touching two floor spheres
-//!    (eq. 13), or one floor sphere and a side wall, are tried nearest to a
-//!    side wall first (eqs. 15, 27), until no sphere fits on the floor.
+//!    (eq. 13), or one floor sphere and a side wall, or two side walls (a
+//!    corner still free), are tried nearest to a side wall first (eqs. 15,
+//!    27), until no sphere fits on the floor.
 //!
 //! With several sizes, every sphere's class is drawn first (corners, each
 //! next edge sphere, each fill sphere); an edge ends at the first drawn
@@ -245,7 +246,28 @@ impl Engine<'_> {
 
     /// Inward filling of the floor, nearest to a side wall first.
     fn fill_floor(&mut self) {
-        self.fill(Self::floor_candidates_around);
+        self.fill(Self::floor_corners, Self::floor_candidates_around);
+    }
+
+    /// The four corners of the floor, for every class: with the positions
+    /// next to floor spheres and side walls they are every vertex of the
+    /// free floor, so an empty queue really means the class fits nowhere on
+    /// the floor (a small grain can sit in a corner under a large corner
+    /// sphere, or in an empty corner of a user-supplied layer).
+    fn floor_corners(&self, queues: &mut [Queue]) {
+        for (class, queue) in queues.iter_mut().enumerate() {
+            let r = self.classes[class].radius;
+            for x_wall in [Wall::XMin, Wall::XMax] {
+                for y_wall in [Wall::YMin, Wall::YMax] {
+                    let mut center = point(0.0, 0.0, r);
+                    center.x = x_wall.center_coordinate_in(self.size, r);
+                    center.y = y_wall.center_coordinate_in(self.size, r);
+                    let walls = [Support::Wall(Wall::Floor), Support::Wall(x_wall), Support::Wall(y_wall)];
+                    let supports = Supports::new(&walls);
+                    queue.push(Candidate { center, priority: r, stamp: 0, supports, rule: Rule::Corner });
+                }
+            }
+        }
     }
 
     /// Queues, for every active class, the floor positions next to floor sphere `s`.

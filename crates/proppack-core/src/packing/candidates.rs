@@ -64,14 +64,11 @@ impl Ord for Candidate {
 #[derive(Default)]
 pub(crate) struct Queue {
     heap: BinaryHeap<Candidate>,
-    /// Largest number of candidates held at once (for the memory report).
-    pub peak_len: usize,
 }
 
 impl Queue {
     pub fn push(&mut self, candidate: Candidate) {
         self.heap.push(candidate);
-        self.peak_len = self.peak_len.max(self.heap.len());
     }
 
     pub fn pop(&mut self) -> Option<Candidate> {
@@ -102,6 +99,5 @@ mod tests {
         }
         let order: Vec<_> = std::iter::from_fn(|| q.pop()).map(|c| (c.priority, c.center.y)).collect();
         assert_eq!(order, vec![(1.0, 3.0), (1.0, 5.0), (2.0, 0.0), (3.0, 0.0)]);
-        assert_eq!(q.peak_len, 4);
     }
 }

@@ -31,18 +31,23 @@ use crate::geometry::tangency::{TripleFrame, sphere_two_planes, two_spheres_plan
 use crate::math::{Point, Real, Vector, X, Y};
 use crate::pack::{Rule, StopReason, Support, Supports};
 
-/// Containers smaller than this (cosine of the cap's angular radius: 0.75 is
-/// about 41 degrees, a neighbour within 1.5 d for equal spheres) are not
+/// Containers smaller than this (cosine of the cap's angular radius: 0.6 is
+/// about 53 degrees, a neighbour within 1.2 d for equal spheres) are not
 /// tried: small caps rarely hide others, and a margin in angle is worth less
-/// overlap on a small cap. Measured fastest among 0.6, 0.75 and 0.9.
-const MIN_CONTAINER_COS: f64 = MIN_COS;
-const MIN_COS: f64 = 0.6;
+/// overlap on a small cap. 0.6 and 0.75 cost the same (instruction counts);
+/// 0.9 was slower.
+const MIN_CONTAINER_COS: f64 = 0.6;
 
 /// Margin (on cosines) by which a cap must lie inside another to be dropped.
-/// It guarantees every point of the dropped cap's rim lies at least 1e-8 rad
-/// inside the container, so that a candidate there overlaps the container by
-/// at least about 4e-9 d: well beyond the placement tolerance.
-const CONTAINMENT_MARGIN: f64 = 1e-8;
+/// Every point of the dropped cap's rim then lies at least `delta = 1e-7`
+/// rad inside the container, so a candidate there overlaps the container
+/// by at least `rho_s |rel_k| sin(theta_k) delta / rho_k`. With
+/// `sin(theta_k) >= 0.8` (from [`MIN_CONTAINER_COS`]) that is about 4e-8 d
+/// for equal spheres and 1.7e-9 d at the largest size ratio (50): above the
+/// placement tolerance of 1e-10 d in every case, so dropping is exact.
+const CONTAINMENT_MARGIN: f64 = 1e-7;
+
+const _: () = assert!(MIN_CONTAINER_COS <= 0.6 && CONTAINMENT_MARGIN >= 1e-7 && crate::scene::MAX_SIZE_RATIO <= 50.0);
 
 impl Engine<'_> {
     /// Sets bit `class` on the gathered neighbours that matter for a new
@@ -94,7 +99,8 @@ impl Engine<'_> {
 
     /// Places spheres at the lowest valid candidate until none fits.
     pub(super) fn deposit(&mut self) {
-        self.fill(Self::candidates_around);
+        // Above the floor every resting position touches a sphere.
+        self.fill(|_, _| {}, Self::candidates_around);
         self.stop.get_or_insert(StopReason::Full);
     }
 

@@ -361,11 +361,17 @@ impl Engine<'_> {
     /// the class of the next sphere, take the best valid candidate of that
     /// class (or, if it has none, exhaust the class and draw again), place
     /// it, and queue the candidates it makes, until no class fits or the run
-    /// must stop. `candidates_around(engine, s, queues)` queues, for every
-    /// active class, the candidates that sphere `s` makes.
-    fn fill(&mut self, candidates_around: fn(&mut Self, usize, &mut [candidates::Queue])) {
+    /// must stop. `initial` queues candidates that touch no sphere;
+    /// `candidates_around(engine, s, queues)` queues, for every active class,
+    /// the candidates that sphere `s` makes.
+    fn fill(
+        &mut self,
+        initial: fn(&Self, &mut [candidates::Queue]),
+        candidates_around: fn(&mut Self, usize, &mut [candidates::Queue]),
+    ) {
         self.activate_all();
         let mut queues: Vec<candidates::Queue> = self.classes.iter().map(|_| candidates::Queue::default()).collect();
+        initial(self, &mut queues);
         for s in 0..self.len() {
             candidates_around(self, s, &mut queues);
         }

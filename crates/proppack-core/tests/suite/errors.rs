@@ -45,9 +45,16 @@ fn huge_values_are_refused_not_run() {
     // A diameter of 1e300 in a small box: narrower than one particle.
     let e = err(Scene::new(5.0, 5.0, 5.0, 1e300), Options::default());
     assert!(matches!(e, Error::BoxTooSmall { name: "width", .. }), "{e:?}");
+    // A big scene far from unit scale is refused like the same scene at unit
+    // scale (its estimate must not overflow to NaN and slip past the limit).
+    let e = err(Scene::new(1e106, 1e106, 1e106, 1e103), Options::default());
+    assert!(matches!(e, Error::TooManyParticles { .. }), "{e:?}");
+    let too_high = Options { particle_limit: usize::MAX, ..Options::default() };
+    assert!(matches!(err(Scene::default(), too_high), Error::InvalidParameter { name: "particle_limit", .. }));
     // Everything at 1e300 is one sphere: fine.
     let pack = simulate(&Scene::new(1e300, 1e300, 1e300, 1e300), &Options::default()).unwrap();
     assert_eq!(pack.len(), 1);
+    assert!((pack.summary.solid_fraction - std::f64::consts::PI / 6.0).abs() < 1e-15);
     proppack_core::check(&pack).unwrap();
 }
 
