@@ -34,7 +34,7 @@ fn graded_scenes() -> [(&'static str, Scene); 3] {
 /// Prints the accuracy of one run of `scene` and returns its sphere count.
 fn accuracy(name: &str, scene: &Scene, options: &Options) -> u64 {
     let pack = simulate(scene, options).expect("valid scene");
-    let report = inspect(&pack, &CheckOptions::default());
+    let report = inspect(&pack, &CheckOptions::default()).unwrap();
     let bulk = bulk_porosity(&pack, 2.0).map_or(f64::NAN, |eps| 1.0 - eps);
     eprintln!(
         "{name}: {} spheres, solid fraction {:.4} (bulk {bulk:.4}), max overlap {:.2e} d, \

@@ -5,17 +5,11 @@
 use std::io::Write;
 use std::process::ExitCode;
 
-use proppack_core::{CheckOptions, Packing, inspect};
+use proppack_core::{CheckOptions, inspect};
 
 use crate::errors::{CliError, EXIT_INVALID_PACK, stdout_error};
 use crate::input::{PackFile, describe_box};
 use crate::values::{self, show};
-
-/// The largest neighbour grid the checker may build, in cells of the largest
-/// diameter (the checker's grid is dense over the box: about 24 bytes a cell,
-/// so 1e8 cells is 2.4 GB, enough for boxes holding the 50 million spheres of
-/// the default particle limit).
-const MAX_CHECK_CELLS: f64 = 1e8;
 
 /// `proppack check`: verify a pack file.
 #[derive(Debug, Clone, clap::Args)]
@@ -46,10 +40,9 @@ pub struct Args {
 /// Runs `proppack check`.
 ///
 /// # Errors
-/// An unreadable pack or a box too large to check.
+/// An unreadable pack or invalid tolerances.
 pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     let (pack, source) = args.pack.read()?;
-    check_grid_size(&pack)?;
     // Files keep the rules but not the supports; the checker then tests only
     // what the contacts prove.
     let recorded = pack.supports.iter().any(|s| !s.is_empty());
@@ -60,7 +53,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     if let Some(t) = args.overlap_tolerance {
         options.overlap_tolerance = t;
     }
-    let report = inspect(&pack, &options);
+    let report = inspect(&pack, &options)?;
     let mut out = std::io::stdout().lock();
     let result = (|| -> std::io::Result<()> {
         writeln!(
@@ -112,25 +105,4 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
 /// A fraction of a diameter, short.
 fn show_amount(x: f64) -> String {
     if x == 0.0 { "0".to_owned() } else { format!("{x:.3e}") }
-}
-
-/// Refuses boxes whose neighbour grid would not fit in memory.
-fn check_grid_size(pack: &Packing) -> Result<(), CliError> {
-    let d_max = 2.0 * pack.radii.iter().copied().fold(0.0, f64::max);
-    if d_max == 0.0 {
-        return Ok(());
-    }
-    let cells: f64 = pack.fracture.size().iter().map(|s| (s / d_max).ceil().max(1.0)).product();
-    if cells > MAX_CHECK_CELLS {
-        return Err(CliError::invalid(
-            "box",
-            describe_box(&pack.fracture),
-            format!(
-                "must hold at most 1e8 cells of the largest diameter {} for the checker's grid, not {cells:.1e}; is it \
-                 in the pack's length unit?",
-                show(d_max)
-            ),
-        ));
-    }
-    Ok(())
 }

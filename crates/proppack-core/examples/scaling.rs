@@ -39,7 +39,7 @@ fn child(size: [f64; 3]) {
     let pack = simulate(&scene, &Options::with_seed(1)).expect("valid scene");
     let seconds = start.elapsed().as_secs_f64();
     let peak = peak_resident_bytes();
-    let report = inspect(&pack, &CheckOptions::default());
+    let report = inspect(&pack, &CheckOptions::default()).unwrap();
     println!(
         "{} {} {} {} {} {} {}",
         pack.len(),

@@ -12,14 +12,14 @@
 //! Tolerances are fractions of the largest diameter in the pack.
 
 use std::fmt;
-use std::ops::ControlFlow;
 
+use crate::analysis::cells::CellList;
+use crate::error::Error;
 use crate::geometry::contact::{sphere_sphere, sphere_wall};
 use crate::geometry::support::is_held;
 use crate::geometry::{CONTACT_TOLERANCE, OVERLAP_TOLERANCE};
 use crate::math::{Real, Vector};
 use crate::pack::{Packing, Rule, Support, Wall};
-use crate::packing::grid::{Entry, Grid};
 use crate::scene::TopRule;
 
 /// Tolerances of the checker.
@@ -156,26 +156,50 @@ impl std::error::Error for Violations {}
 /// Checks a pack with the default tolerances.
 ///
 /// # Errors
-/// [`Violations`] with the full report when any sphere overlaps another,
-/// pokes out of the box, is suspended, or has wrong recorded supports.
+/// [`Error::InvalidPack`] with the full report when any sphere overlaps
+/// another, pokes out of the box, is suspended, or has wrong recorded
+/// supports; [`Error::LengthMismatch`] when the pack's arrays differ in length.
 ///
 /// # Example
 /// ```
-/// use proppack_core::{check, Fracture, Packing, math::point};
+/// use proppack_core::{check, Error, Fracture, Packing, math::point};
 /// let f = Fracture::new(2.0, 1.0, 1.0);
 /// let ok = Packing::from_arrays(f, vec![point(0.5, 0.5, 0.5), point(1.5, 0.5, 0.5)], vec![0.5; 2]).unwrap();
 /// assert!(check(&ok).is_ok());
 /// let bad = Packing::from_arrays(f, vec![point(0.5, 0.5, 0.5), point(1.2, 0.5, 0.5)], vec![0.5; 2]).unwrap();
-/// assert_eq!(check(&bad).unwrap_err().0.overlaps, 1);
+/// let Err(Error::InvalidPack(v)) = check(&bad) else { panic!() };
+/// assert_eq!(v.0.overlaps, 1);
 /// ```
-pub fn check(packing: &Packing) -> Result<(), Violations> {
-    let report = inspect(packing, &CheckOptions::default());
-    if report.is_valid() { Ok(()) } else { Err(Violations(report)) }
+pub fn check(packing: &Packing) -> Result<(), Error> {
+    let report = inspect(packing, &CheckOptions::default())?;
+    if report.is_valid() { Ok(()) } else { Err(Error::InvalidPack(Box::new(Violations(report)))) }
 }
 
 /// Measures every invariant of a pack (see [`CheckReport`]).
-pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a tolerance that is not a finite number
+/// in `[0, 1]`, [`Error::LengthMismatch`] when the pack's arrays differ in length.
+pub fn inspect(packing: &Packing, options: &CheckOptions) -> Result<CheckReport, Error> {
     let n = packing.len();
+    for (name, found) in
+        [("radii", packing.radii.len()), ("rules", packing.rules.len()), ("supports", packing.supports.len())]
+    {
+        if found != n {
+            return Err(Error::LengthMismatch { name, found, expected: n });
+        }
+    }
+    for (name, value) in
+        [("overlap_tolerance", options.overlap_tolerance), ("contact_tolerance", options.contact_tolerance)]
+    {
+        if !(0.0..=1.0).contains(&value) {
+            return Err(Error::InvalidParameter {
+                name,
+                value,
+                rule: "must be a number from 0 to 1 (a fraction of the largest diameter)",
+            });
+        }
+    }
     let mut report = CheckReport {
         spheres: n,
         overlaps: 0,
@@ -196,29 +220,20 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
         report.violations = (0..n.min(options.max_listed))
             .map(|sphere| Violation { sphere, kind: ViolationKind::NotFinite, amount: 0.0 })
             .collect();
-        return report;
+        return Ok(report);
     }
     let overlap_tol = options.overlap_tolerance * d_max;
     let contact_tol = options.contact_tolerance * d_max;
     let fracture = &packing.fracture;
-    // The grid spans the spheres (not the box, which may be huge for a pack
-    // read from a file), shifted to start at the origin, with cells of at
-    // least one diameter and at most about four cells per sphere.
-    let (lo, hi) = (0..n).filter(|&i| finite(i)).fold((Vector::INFINITY, Vector::NEG_INFINITY), |(lo, hi), i| {
-        (lo.min(packing.centers[i]), hi.max(packing.centers[i]))
-    });
-    let extent = if lo.x <= hi.x { hi - lo } else { Vector::ZERO };
-    let cell = d_max.max((extent + Vector::splat(d_max)).element_product().cbrt() / (4.0 * n as Real).cbrt());
-    let origin = if lo.x <= hi.x { lo } else { Vector::ZERO };
-    let mut grid = Grid::new(extent.to_array(), cell);
-    for i in 0..n {
-        if finite(i) {
-            grid.insert(Entry { center: packing.centers[i] - origin, radius: packing.radii[i], id: i as u32 });
-        } else {
-            report.not_finite += 1;
-            violations.push(Violation { sphere: i, kind: ViolationKind::NotFinite, amount: 0.0 });
-        }
+    // A compact cell list over the spheres' own extent (not the box, which
+    // may be huge for a pack read from a file), at most 8 cells per sphere.
+    let finite_centres: Vec<usize> = (0..n).filter(|&i| finite(i)).collect();
+    for i in (0..n).filter(|&i| !finite(i)) {
+        report.not_finite += 1;
+        violations.push(Violation { sphere: i, kind: ViolationKind::NotFinite, amount: 0.0 });
     }
+    let centres: Vec<_> = finite_centres.iter().map(|&i| packing.centers[i]).collect();
+    let cells = CellList::new(&centres, d_max);
     // Files keep the rules but not the supports: check recorded supports only
     // for packs that have them.
     let has_supports = packing.supports.iter().any(|s| !s.is_empty());
@@ -227,14 +242,14 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
     for i in (0..n).filter(|&i| finite(i)) {
         let (c, r) = (packing.centers[i], packing.radii[i]);
         normals.clear();
-        let _ = grid.visit::<()>(c - origin, r + 0.5 * d_max + contact_tol, |e| {
-            let j = e.id as usize;
-            let reach = r + e.radius + contact_tol;
-            let other = e.center + origin;
+        cells.for_each_near(c, r + 0.5 * d_max + contact_tol, |slot| {
+            let j = finite_centres[slot];
+            let (other, r_other) = (packing.centers[j], packing.radii[j]);
+            let reach = r + r_other + contact_tol;
             if j == i || (other - c).length_squared() > reach * reach {
-                return ControlFlow::Continue(());
+                return;
             }
-            if let Some(k) = sphere_sphere(c, r, other, e.radius, contact_tol) {
+            if let Some(k) = sphere_sphere(c, r, other, r_other, contact_tol) {
                 normals.push(k.normal);
                 // Each pair once.
                 if j > i {
@@ -246,7 +261,6 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
                     }
                 }
             }
-            ControlFlow::Continue(())
         });
         let mut outside = 0.0f64;
         let mut outside_wall = None;
@@ -293,7 +307,7 @@ pub fn inspect(packing: &Packing, options: &CheckOptions) -> CheckReport {
     violations.sort_by(|a, b| b.amount.total_cmp(&a.amount).then(a.sphere.cmp(&b.sphere)));
     violations.truncate(options.max_listed);
     report.violations = violations;
-    report
+    Ok(report)
 }
 
 /// Whether the recorded supports of sphere `i` touch it, precede it, and

@@ -75,6 +75,10 @@ pub enum Error {
         /// What is wrong, naming the field and the value.
         message: String,
     },
+    /// The checker found overlaps, spheres outside the box, or suspended
+    /// spheres (the full report is inside).
+    #[error("{0}")]
+    InvalidPack(Box<crate::check::Violations>),
     /// Arrays given together have different lengths.
     #[error("{name} has {found} entries, expected {expected}")]
     LengthMismatch {

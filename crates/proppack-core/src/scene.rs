@@ -293,7 +293,7 @@ pub(crate) fn validate(scene: &Scene, options: &Options) -> Result<(SizeClasses,
         });
     }
     // (Written to refuse NaN too.)
-    if !(estimate <= options.particle_limit as Real) {
+    if estimate.is_nan() || estimate > options.particle_limit as Real {
         return Err(Error::TooManyParticles {
             estimate,
             bytes_estimate: estimate * PEAK_BYTES_PER_SPHERE,

@@ -19,7 +19,7 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use proppack_core::{Error, Violations};
+use proppack_core::Error;
 use pyo3::exceptions::{PyException, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -142,15 +142,11 @@ pub fn from_core(py: Python<'_>, error: &Error) -> PyErr {
     match error {
         Error::File { .. } => raise(file_error(py), error.to_string()),
         Error::Parse { .. } => raise(format_error(py), error.to_string()),
+        Error::InvalidPack(_) => raise(check_error(py), error.to_string()),
         // Every other variant is bad input; the enum is non-exhaustive and
         // new variants (size distributions, ...) are expected to be too.
         _ => invalid_input(py, error.to_string()),
     }
-}
-
-/// The Python exception for a failed check.
-pub fn from_violations(py: Python<'_>, violations: &Violations) -> PyErr {
-    raise(check_error(py), violations.to_string())
 }
 
 /// Runs an entry point, turning a Rust panic into `ProppackError`.

@@ -33,7 +33,7 @@ use proppack_core::{BottomLayer, CheckOptions, Options, Rule, Scene, Sizes, Wall
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
-use crate::errors::{from_core, from_violations, guard};
+use crate::errors::{from_core, guard};
 use crate::options::SimulateArgs;
 
 /// Builds a packing; the state dict of a `Packing` (see `proppack.simulate`).
@@ -114,7 +114,7 @@ fn from_arrays<'py>(
 fn check(py: Python<'_>, pack: &Bound<'_, PyAny>) -> PyResult<()> {
     guard(py, || {
         let pack = packing::from_python(pack)?;
-        py.detach(|| proppack_core::check(&pack)).map_err(|v| from_violations(py, &v))
+        py.detach(|| proppack_core::check(&pack)).map_err(|e| from_core(py, &e))
     })
 }
 
@@ -140,7 +140,7 @@ fn inspect<'py>(
             options.max_listed = convert::count("max_listed", m, 0, "must be a non-negative integer")?;
         }
         let pack = packing::from_python(pack)?;
-        let report = py.detach(|| proppack_core::inspect(&pack, &options));
+        let report = py.detach(|| proppack_core::inspect(&pack, &options)).map_err(|e| from_core(py, &e))?;
         packing::report(py, &report)
     })
 }

@@ -31,7 +31,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-mod cells;
+pub(crate) mod cells;
 pub mod contacts;
 pub mod monte_carlo;
 pub mod permeability;

@@ -156,7 +156,7 @@ fn oracle_reproduces_known_volumes() {
 fn pack_of(fracture: Fracture, centers: Vec<Point>, radii: Vec<f64>) -> Packing {
     let pack = Packing::from_arrays(fracture, centers, radii).unwrap();
     // Lattices and hand-built spheres may be cut by the faces on purpose; they must never overlap.
-    let report = inspect(&pack, &CheckOptions::default());
+    let report = inspect(&pack, &CheckOptions::default()).unwrap();
     assert_eq!((report.overlaps, report.not_finite), (0, 0), "{report:?}");
     pack
 }

@@ -139,3 +139,28 @@ fn size_errors() {
     let e = err(Scene::with_sizes(0.7, 5.0, 5.0, Sizes::Grade("20/40".into())), Options::default());
     assert!(matches!(e, Error::BoxTooSmall { name: "width", .. }), "{e}");
 }
+
+#[test]
+fn checker_refuses_bad_tolerances_and_ragged_arrays() {
+    let f = Fracture::new(2.0, 1.0, 1.0);
+    let mut pack = Packing::from_arrays(f, vec![point(0.5, 0.5, 0.5), point(1.0, 0.5, 0.5)], vec![0.5; 2]).unwrap();
+    for bad in [f64::NAN, -1e-9, 2.0, f64::INFINITY] {
+        let options = proppack_core::CheckOptions { overlap_tolerance: bad, ..Default::default() };
+        let e = proppack_core::inspect(&pack, &options).unwrap_err();
+        assert!(matches!(e, Error::InvalidParameter { name: "overlap_tolerance", .. }), "{e:?}");
+    }
+    pack.radii.pop();
+    let e = proppack_core::check(&pack).unwrap_err();
+    assert_eq!(e, Error::LengthMismatch { name: "radii", found: 1, expected: 2 });
+}
+
+#[test]
+fn checker_memory_follows_the_spheres_not_their_spread() {
+    // Two spheres 1e15 apart: the cell list stays a handful of cells.
+    let f = Fracture::new(2e15, 2.0, 3.0);
+    let pack = Packing::from_arrays(f, vec![point(1.0, 1.0, 1.0), point(1e15, 1.0, 1.5)], vec![1.0; 2]).unwrap();
+    let e = proppack_core::check(&pack).unwrap_err();
+    // The far one floats in the air: reported, not an abort.
+    let Error::InvalidPack(v) = e else { panic!("{e:?}") };
+    assert_eq!(v.0.suspended, 1);
+}

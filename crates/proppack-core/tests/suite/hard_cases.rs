@@ -72,7 +72,7 @@ fn regular_layers_with_many_exact_ties() {
         let b = valid(&scene, &options);
         assert_eq!(a.centers, b.centers, "{bottom:?}: deterministic");
         // No duplicates: the closest two centres are a diameter apart.
-        let report = inspect(&a, &CheckOptions::default());
+        let report = inspect(&a, &CheckOptions::default()).unwrap();
         assert!(report.max_overlap < 1e-12, "{bottom:?}: overlap {}", report.max_overlap);
     }
 }
@@ -85,7 +85,7 @@ fn overlaps_at_the_tolerance() {
     for (overlap, ok) in [(0.5e-9, true), (2e-9, false)] {
         let centres = vec![point(0.5, 0.5, 0.5), point(1.5 - overlap, 0.5, 0.5)];
         let pack = Packing::from_arrays(f, centres, vec![0.5; 2]).unwrap();
-        let report = inspect(&pack, &CheckOptions::default());
+        let report = inspect(&pack, &CheckOptions::default()).unwrap();
         assert_eq!(report.is_valid(), ok, "overlap {overlap}: {report:?}");
         assert!((report.max_overlap - overlap).abs() < 1e-15);
     }
@@ -107,7 +107,7 @@ fn unequal_sizes_up_to_one_to_ten() {
         for seed in 0..3 {
             let scene = Scene::with_sizes(3.0, 3.5, 2.5, sizes.clone());
             let pack = valid(&scene, &Options::with_seed(seed));
-            let report = inspect(&pack, &CheckOptions::default());
+            let report = inspect(&pack, &CheckOptions::default()).unwrap();
             assert!(report.max_support_residual < 1e-12, "ratio {ratio}: residual {}", report.max_support_residual);
         }
     }
@@ -144,6 +144,6 @@ fn golden_checksum_of_a_small_pack() {
 fn one_million_spheres_pass_the_checker() {
     let pack = valid(&Scene::new(5.0, 100.0, 390.0, 0.6), &Options::with_seed(1));
     assert!(pack.len() > 1_000_000, "{} spheres", pack.len());
-    let report = inspect(&pack, &CheckOptions::default());
+    let report = inspect(&pack, &CheckOptions::default()).unwrap();
     assert!(report.max_overlap < 1e-12 && report.suspended == 0);
 }

@@ -43,7 +43,7 @@ proptest! {
         let w = if thin { 1.0 + (w - 1.0) * 0.4 } else { w };
         let scene = Scene::new(w * d, h * d, l * d, d);
         let p = simulate(&scene, &Options::with_seed(seed)).unwrap();
-        let report = inspect(&p, &CheckOptions::default());
+        let report = inspect(&p, &CheckOptions::default()).unwrap();
         prop_assert!(report.is_valid(), "{scene:?} seed {seed}: {:?}", report.violations);
         prop_assert!(report.max_support_residual < 1e-12, "residual {}", report.max_support_residual);
         prop_assert!(p.centers.iter().all(|c| c.is_finite()));

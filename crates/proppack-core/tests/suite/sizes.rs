@@ -130,3 +130,23 @@ fn two_sizes_that_are_almost_equal_pack_like_one_size() {
     let noise = spread(&single).max(spread(&pair)).max(2e-3);
     assert!((mean(&single) - mean(&pair)).abs() <= noise, "single {single:?} vs pair {pair:?}");
 }
+
+#[test]
+fn small_grains_find_free_floor_corners() {
+    // A lone floor sphere in a custom layer: the fill must still reach the
+    // empty corners and walls (every vertex of the free floor is a candidate).
+    let scene = Scene::new(4.0, 4.0, 3.0, 1.0);
+    let bottom = proppack_core::BottomLayer::Custom(vec![[2.0, 2.0]]);
+    let pack = simulate(&scene, &Options { bottom, ..Options::default() }).unwrap();
+    check(&pack).unwrap();
+    assert!(pack.summary.bottom_count > 10, "{} floor spheres", pack.summary.bottom_count);
+    // Fines far smaller than the corner spheres tuck into the corners under them.
+    let fines = bidisperse(1.0, 0.125, 0.1);
+    // (Seed 13 drew no fine grain at a corner or an edge: its fines reach the
+    // floor only through the free corners.)
+    for seed in 12..15 {
+        let pack = valid(&Scene::with_sizes(2.2, 6.0, 4.0, fines.clone()), seed);
+        let small_on_floor = (0..pack.summary.bottom_count).filter(|&i| pack.radii[i] < 0.1).count();
+        assert!(small_on_floor > 0, "seed {seed}: no fines on the floor");
+    }
+}
