@@ -176,7 +176,9 @@ pub const DEFAULT_PARTICLE_LIMIT: usize = 50_000_000;
 pub struct Options {
     /// Seed of the ChaCha8 random stream (the edge slack of the bottom layer).
     pub seed: u64,
-    /// Stop after this many spheres (including the bottom layer).
+    /// Stop after this many spheres (including the bottom layer). A pack
+    /// stopped early is not always a prefix of the full pack: an edge cut
+    /// short shares its slack among fewer gaps.
     pub max_particles: Option<usize>,
     /// How the bottom layer is laid.
     pub bottom: BottomLayer,

@@ -86,21 +86,13 @@ pub fn choice<'a>(name: &str, value: &'a Bound<'_, PyAny>, choices: &[&str]) -> 
     }
 }
 
-/// The name of a top rule, as Python spells it.
-pub const fn top_name(top: TopRule) -> &'static str {
-    match top {
-        TopRule::Contained => "contained",
-        TopRule::CentreInside => "centre_inside",
-    }
-}
-
-/// The names of the top rules.
-pub const TOP_NAMES: [&str; 2] = [top_name(TopRule::Contained), top_name(TopRule::CentreInside)];
+/// The names of the top rules (the core's names).
+pub const TOP_NAMES: [&str; 2] = [TopRule::Contained.name(), TopRule::CentreInside.name()];
 
 /// A top rule from its name.
 pub fn top_rule(value: &Bound<'_, PyAny>) -> PyResult<TopRule> {
     let name = choice("top", value, &TOP_NAMES)?;
-    Ok(if name == top_name(TopRule::Contained) { TopRule::Contained } else { TopRule::CentreInside })
+    Ok(TopRule::from_name(&name).unwrap_or_default())
 }
 
 /// The box `(width, height, length)` from any sequence of three real numbers.

@@ -167,7 +167,7 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             _ => "monte_carlo",
         };
         out.set_item("bottom", bottom)?;
-        out.set_item("top", convert::top_name(options.top))?;
+        out.set_item("top", options.top.name())?;
         out.set_item("particle_limit", options.particle_limit)?;
         Ok(out)
     })
@@ -195,8 +195,8 @@ fn _proppack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_panic_for_tests, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("RULE_NAMES", PyTuple::new(py, Rule::ALL.map(Rule::name))?)?;
-    m.add("WALL_NAMES", PyTuple::new(py, packing::WALLS.map(Wall::name))?)?;
-    m.add("BOTTOM_NAMES", PyTuple::new(py, options::BOTTOM_NAMES)?)?;
+    m.add("WALL_NAMES", PyTuple::new(py, Wall::ALL.map(Wall::name))?)?;
+    m.add("BOTTOM_NAMES", PyTuple::new(py, BottomLayer::NAMES)?)?;
     m.add("TOP_NAMES", PyTuple::new(py, convert::TOP_NAMES)?)?;
     m.add("PROGRESS_INTERVAL", proppack_core::packing::PROGRESS_INTERVAL)?;
     m.add("DEFAULT_PARTICLE_LIMIT", DEFAULT_PARTICLE_LIMIT)?;

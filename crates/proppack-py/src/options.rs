@@ -16,9 +16,6 @@ use pyo3::types::{PyBool, PyBytes, PyMapping, PyString};
 use crate::convert;
 use crate::errors::invalid_input;
 
-/// The names of the regular bottom layers, as Python spells them.
-pub const BOTTOM_NAMES: [&str; 3] = ["monte_carlo", "square", "hexagonal"];
-
 /// Classes of a log-normal `sizes` dict without a `classes` key (the CLI's
 /// `--lognormal D50,SIGMA` uses the same number).
 pub const DEFAULT_LOGNORMAL_CLASSES: usize = 6;
@@ -73,14 +70,11 @@ impl SimulateArgs<'_, '_> {
     }
 }
 
-/// A bottom layer: a name from [`BOTTOM_NAMES`], or floor centres `(k, 2)`.
+/// A bottom layer: a name from [`BottomLayer::NAMES`], or floor centres `(k, 2)`.
 fn bottom_layer(value: &Bound<'_, PyAny>) -> PyResult<BottomLayer> {
     if value.is_instance_of::<PyString>() {
-        return Ok(match convert::choice("bottom", value, &BOTTOM_NAMES)?.as_ref() {
-            "square" => BottomLayer::Square,
-            "hexagonal" => BottomLayer::Hexagonal,
-            _ => BottomLayer::MonteCarlo,
-        });
+        let name = convert::choice("bottom", value, &BottomLayer::NAMES)?;
+        return Ok(BottomLayer::from_name(&name).unwrap_or_default());
     }
     Ok(BottomLayer::Custom(convert::rows::<2>("bottom", value)?))
 }

@@ -8,32 +8,12 @@
 use numpy::IntoPyArray;
 use numpy::ndarray::{Array1, Array2};
 use proppack_core::math::{Point, point};
-use proppack_core::{CheckReport, Packing, Rule, StopReason, Support, Supports, ViolationKind, Wall};
+use proppack_core::{CheckReport, Packing, Rule, Supports, ViolationKind, Wall};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{self, top_name};
+use crate::convert;
 use crate::errors::{from_core, invalid_input};
-
-/// The walls, indexed by their code (`wall as u8`).
-pub const WALLS: [Wall; 5] = [Wall::Floor, Wall::XMin, Wall::XMax, Wall::YMin, Wall::YMax];
-const _: () = {
-    let mut i = 0;
-    while i < WALLS.len() {
-        assert!(WALLS[i] as usize == i, "WALLS is indexed by wall code");
-        i += 1;
-    }
-};
-
-/// How a simulation stopped, as Python spells it.
-pub const fn stop_name(stop: StopReason) -> &'static str {
-    match stop {
-        StopReason::Full => "full",
-        StopReason::MaxParticles => "max_particles",
-        StopReason::Interrupted => "interrupted",
-        StopReason::Imported => "imported",
-    }
-}
 
 /// The state of a Python `Packing`: `box`, `centers`, `radii`, `rules`,
 /// `supports`, `top` and `summary` (with `classes`, a list of dicts: the
@@ -55,7 +35,7 @@ pub fn to_state(py: Python<'_>, pack: Packing) -> PyResult<Bound<'_, PyDict>> {
     summary.set_item("elapsed_seconds", s.elapsed_seconds)?;
     summary.set_item("seed", s.seed)?;
     summary.set_item("seed_dependent", s.seed_dependent)?;
-    summary.set_item("stop", stop_name(s.stop))?;
+    summary.set_item("stop", s.stop.name())?;
     let classes = PyList::empty(py);
     for c in &s.classes {
         let item = PyDict::new(py);
@@ -75,7 +55,7 @@ pub fn to_state(py: Python<'_>, pack: Packing) -> PyResult<Bound<'_, PyDict>> {
     state.set_item("radii", Array1::from_vec(pack.radii).into_pyarray(py))?;
     state.set_item("rules", Array1::from_vec(rules).into_pyarray(py))?;
     state.set_item("supports", Array2::from_shape_vec((n, 3), supports).map_err(shape_error)?.into_pyarray(py))?;
-    state.set_item("top", top_name(pack.top))?;
+    state.set_item("top", pack.top.name())?;
     state.set_item("summary", summary)?;
     Ok(state)
 }
@@ -135,21 +115,14 @@ pub fn from_python(pack: &Bound<'_, PyAny>) -> PyResult<Packing> {
     Ok(core)
 }
 
-/// Decodes one row of support codes (see `Supports::to_codes`); the bad
-/// code on failure.
+/// Decodes one row of support codes (see `Supports::to_codes`), checking
+/// that sphere supports name spheres of the pack; the bad code on failure.
 fn supports(row: &[i64], n: usize) -> Result<Supports, i64> {
-    let mut items = Vec::with_capacity(3);
-    for &code in row {
-        match code {
-            -1 => {}
-            0.. => items.push(Support::Sphere(usize::try_from(code).ok().filter(|&j| j < n).ok_or(code)?)),
-            _ => {
-                let wall = usize::try_from(-2 - code).ok().and_then(|w| WALLS.get(w)).ok_or(code)?;
-                items.push(Support::Wall(*wall));
-            }
-        }
+    let codes: [i64; 3] = row.try_into().map_err(|_| -1)?;
+    if let Some(&bad) = codes.iter().find(|&&c| c >= 0 && usize::try_from(c).is_ok_and(|j| j >= n)) {
+        return Err(bad);
     }
-    Ok(Supports::new(&items))
+    Supports::from_codes(codes).ok_or_else(|| codes.iter().copied().find(|&c| c < -1 - 5).unwrap_or(codes[0]))
 }
 
 /// A checker report as a dict (the violations as a list of dicts).
@@ -194,13 +167,14 @@ pub fn report<'py>(py: Python<'py>, report: &CheckReport) -> PyResult<Bound<'py,
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proppack_core::Support;
 
     #[test]
     fn support_codes_round_trip() {
         let s = Supports::new(&[Support::Sphere(3), Support::Wall(Wall::YMin), Support::Wall(Wall::Floor)]);
         assert_eq!(supports(&s.to_codes(), 4), Ok(s));
         assert_eq!(supports(&[-1, -1, -1], 0), Ok(Supports::NONE));
-        for wall in WALLS {
+        for wall in Wall::ALL {
             let s = Supports::new(&[Support::Wall(wall)]);
             assert_eq!(supports(&s.to_codes(), 0), Ok(s));
         }

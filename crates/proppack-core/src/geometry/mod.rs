@@ -19,6 +19,9 @@ use crate::math::Real;
 pub const OVERLAP_TOLERANCE: Real = 1e-9;
 
 /// Largest overlap the packer accepts when it places a sphere (fraction of d).
+/// Near the largest boxes (1e6 d) this is below one rounding step of an
+/// absolute coordinate (1.2e-10 d); the packer's own tests compare positions
+/// in local frames (relative to a nearby sphere), where it is resolved.
 pub const PLACEMENT_TOLERANCE: Real = 1e-10;
 
 /// Two surfaces closer than this (fraction of d) are in contact and may carry

@@ -10,7 +10,9 @@
 //! The order is the paper's objective: the smallest priority first (the
 //! centre height z for the upper layers, eq. 26; the distance to the nearest
 //! side wall for the bottom layer, eq. 27), ties broken by y, then x, then z,
-//! then the generators, so that equal inputs give equal packs.
+//! then the generators, so that equal inputs give equal packs. Exact ties
+//! of geometry (a regular lattice's pockets) are broken by the rounded
+//! values, which is deterministic but not always in y-then-x order.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;

@@ -99,9 +99,10 @@ proptest! {
 
 #[test]
 fn nearly_collinear_generators_have_no_tangent_sphere() {
-    // Three generators one diameter apart, 0 to 1e-9 d off a line: their
-    // circumcircle is huge, so no sphere touches all three; the answer is
-    // None, never NaN.
+    // Three generators one diameter apart, 0 to 1e-9 d off a line: exactly
+    // collinear ones are refused by the collinearity guard (no division by
+    // |a x b| = 0); the others have a huge circumcircle, so no sphere touches
+    // all three. The answer is None, never NaN.
     for off in [0.0, 1e-9, 1e-12, 1e-15] {
         let p = [point(0.0, 0.0, 0.0), point(1.0, off, 0.0), point(2.0, 0.0, off)];
         assert!(three_spheres(p, [1.0; 3]).is_none(), "off {off}");
@@ -118,18 +119,21 @@ fn thin_but_solvable_triples_are_solved_in_the_limit() {
     // Three generators on a circle of radius 0.9 d, a tiny arc apart: the
     // triangle is nearly degenerate (its height is ~ 0.9 delta^2), yet a
     // tangent sphere exists (at height sqrt(1 - 0.81) above the circle).
-    // The solve loses about 1/delta^2 of the relative precision, so the
-    // residual bound is eps / delta^2; below delta ~ 1e-5 the triple is
-    // skipped as collinear, which is also fine (no NaN).
-    for delta in [1e-2f64, 1e-3, 1e-4] {
+    // The conditioning of the triangle worsens as 1/delta^2; measured, the
+    // local-frame solve keeps the residual at the rounding level down to
+    // delta = 1e-7, and the test holds it to 1e-12 d there.
+    for delta in [1e-2f64, 1e-3, 1e-4, 1e-5, 1e-7] {
         let p = [0.0, delta, 2.0 * delta].map(|t: f64| point(0.9 * t.cos(), 0.9 * t.sin(), 0.0));
         let [lo, hi] = three_spheres(p, [1.0; 3]).expect("solvable");
-        let bound = 16.0 * Real::EPSILON / (delta * delta);
+        let bound = 1e-12;
         for root in [lo, hi] {
             let r = residual(root, &p.map(|q| (q, 1.0)));
             assert!(r <= bound, "delta {delta}: residual {r} > {bound}");
         }
-        assert!((hi.z - 0.19f64.sqrt()).abs() < 1e3 * bound);
+        // The root itself moves with the rounding of the ill-conditioned
+        // foot (error ~ eps / delta^2), while the equations stay satisfied.
+        let height_error = (hi.z - 0.19f64.sqrt()).abs();
+        assert!(height_error < (10.0 * Real::EPSILON / (delta * delta)).max(1e-12), "delta {delta}: height {}", hi.z);
     }
 }
 

@@ -88,7 +88,8 @@ fn side_walls_gather_small_grains() {
     // positions are often too narrow for the large grains, so the smallest
     // class is enriched within one d_max of the side walls and depleted in
     // the interior (20/40 in a 6 x 12 x 12 mm box: about 0.54 against 0.46
-    // requested at the walls, 0.43 inside). The effect must stay modest.
+    // requested at the walls, 0.43 inside: values measured on this code, so
+    // this is a regression guard with a tolerance, not an exact oracle).
     let sizes = Sizes::Grade("20/40".into());
     let classes = sizes.classes().unwrap();
     let (d, p) = (classes.max_diameter(), classes.number_fractions[3]);
