@@ -101,7 +101,7 @@ def simulate(
         their centres do (the paper's literal rule).
     particle_limit : int, optional
         Refuse scenes estimated to hold more spheres than this, before
-        allocating anything (about 120 bytes per sphere at the peak).
+        allocating anything (about 150 bytes per sphere at the peak).
     progress : bool or callable, optional
         ``True`` shows a progress bar on stderr (tqdm if installed, else a
         plain one). A callable is called as ``progress(placed,

@@ -144,7 +144,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = Top::Contained)]
     top: Top,
     /// Refuse scenes estimated to hold more spheres than this, before
-    /// allocating anything (about 120 bytes a sphere).
+    /// allocating anything (about 150 bytes a sphere).
     #[arg(
         long,
         value_name = "N",

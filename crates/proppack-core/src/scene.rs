@@ -159,8 +159,8 @@ impl BottomLayer {
     }
 }
 
-/// Default for [`Options::particle_limit`]: 50 million spheres, about 6 GB at
-/// the ~120 bytes per sphere a simulation peaks at, which leaves room on a
+/// Default for [`Options::particle_limit`]: 50 million spheres, about 7 GB at
+/// the ~150 bytes per sphere a simulation peaks at, which leaves room on a
 /// 24 GiB machine for copies made by Python or analysis.
 pub const DEFAULT_PARTICLE_LIMIT: usize = 50_000_000;
 
@@ -226,8 +226,8 @@ pub const MAX_SIZE_RATIO: Real = 50.0;
 const ESTIMATE_SOLID_FRACTION: Real = 0.62;
 
 /// Bytes per sphere at the peak of a simulation, for the memory estimate in
-/// [`Error::TooManyParticles`] (measured; see BENCHMARKS.md).
-pub(crate) const PEAK_BYTES_PER_SPHERE: Real = 120.0;
+/// [`Error::TooManyParticles`] (142 measured at 1e6 spheres, BENCHMARKS.md; rounded up).
+pub(crate) const PEAK_BYTES_PER_SPHERE: Real = 150.0;
 
 /// Rough number of spheres the scene will hold (for limits and progress).
 pub(crate) fn estimate_count(fracture: &Fracture, classes: &SizeClasses) -> Real {
