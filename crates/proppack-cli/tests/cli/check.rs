@@ -74,11 +74,13 @@ fn unreadable_files_exit_2_with_one_line() {
 }
 
 #[test]
-fn a_box_too_large_for_the_checker_is_refused() {
+fn huge_boxes_are_checked_without_running_out_of_memory() {
+    // The checker's cells follow the spheres, not the box: a 1e5 mm box
+    // with one sphere checks in a moment (spheres far apart: core tests).
     let dir = temp();
     std::fs::write(dir.path().join("one.csv"), "x,y,z,r\n0.5,0.5,0.5,0.5\n").unwrap();
-    let run = proppack(dir.path(), &["check", "one.csv", "--box", "1e5", "1e5", "1e5"]).expect(2);
-    assert!(run.stderr.contains("1e8 cells"), "{}", run.stderr);
+    proppack(dir.path(), &["check", "one.csv", "--box", "1e5", "1e5", "1e5"]).expect(0);
+    // The box rule itself still applies: at most 1e6 diameters a side.
     let run = proppack(dir.path(), &["check", "one.csv", "--box", "1", "1", "1e7"]).expect(2);
     assert!(run.stderr.contains("box length 10000000 is invalid"), "{}", run.stderr);
 }
