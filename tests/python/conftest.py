@@ -12,3 +12,29 @@ SMALL = dict(width=3.0, height=3.0, length=3.0, diameter=0.6)
 @pytest.fixture(scope="session")
 def small_pack() -> proppack.Packing:
     return proppack.simulate(**SMALL, seed=1)
+
+
+def main_thread_gaps(work):
+    """Run ``work()`` in a thread while this thread ticks; (elapsed, largest gap).
+
+    If ``work`` held the GIL, the ticking loop would freeze for the whole run.
+    """
+    import threading
+    import time
+
+    done = threading.Event()
+
+    def run():
+        work()
+        done.set()
+
+    worker = threading.Thread(target=run)
+    start = time.monotonic()
+    worker.start()
+    ticks = [start]
+    while not done.is_set():
+        ticks.append(time.monotonic())
+    worker.join()
+    elapsed = ticks[-1] - start
+    gaps = [b - a for a, b in zip(ticks, ticks[1:])]
+    return elapsed, max(gaps, default=elapsed)

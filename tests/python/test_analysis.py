@@ -2,14 +2,13 @@
 
 import json
 import sys
-import threading
-import time
 
 import numpy as np
 import numpy.testing as npt
 import pytest
 
 import proppack
+from conftest import main_thread_gaps
 
 
 @pytest.fixture(scope="module")
@@ -307,23 +306,12 @@ def test_analysis_of_a_pack_read_from_a_file(tmp_path, graded):
 
 def test_gil_is_released_while_voxelizing():
     big = proppack.simulate(6.0, 12.0, 12.0, 0.6, seed=1)
-    done = threading.Event()
 
     def work():
         for _ in range(4):
             big.voxelize(voxels_per_diameter=20)
-        done.set()
 
-    worker = threading.Thread(target=work)
-    start = time.monotonic()
-    worker.start()
-    ticks = [start]
-    while not done.is_set():
-        ticks.append(time.monotonic())
-    worker.join()
-    elapsed = ticks[-1] - start
-    largest_gap = float(np.max(np.diff(ticks))) if len(ticks) > 1 else elapsed
-    # Holding the GIL would freeze this loop for the whole run.
+    elapsed, largest_gap = main_thread_gaps(work)
     assert elapsed > 0.05
     assert largest_gap < max(0.5 * elapsed, 0.05), (largest_gap, elapsed)
 

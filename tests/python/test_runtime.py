@@ -8,10 +8,10 @@ import threading
 import time
 import types
 
-import numpy as np
 import pytest
 
 import proppack
+from conftest import main_thread_gaps
 from proppack import _proppack
 
 # Far more than can be packed in a test (about 1.3 million spheres, tens of
@@ -65,24 +65,13 @@ def test_interrupt_without_progress_callback():
 
 def test_gil_is_released_while_simulating():
     """Another Python thread keeps running during a long simulation."""
-    done = threading.Event()
     result = {}
 
     def work():
         result["pack"] = proppack.simulate(**HUGE, max_particles=20_000)
-        done.set()
 
-    worker = threading.Thread(target=work)
-    start = time.monotonic()
-    worker.start()
-    ticks = [start]
-    while not done.is_set():
-        ticks.append(time.monotonic())
-    worker.join()
-    elapsed = ticks[-1] - start
+    elapsed, largest_gap = main_thread_gaps(work)
     assert result["pack"].n == 20_000
-    largest_gap = float(np.max(np.diff(ticks))) if len(ticks) > 1 else elapsed
-    # Holding the GIL would freeze this loop for the whole run.
     assert elapsed > 0.05
     assert largest_gap < max(0.5 * elapsed, 0.05), (largest_gap, elapsed)
 
