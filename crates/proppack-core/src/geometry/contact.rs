@@ -1,7 +1,7 @@
 //! Contacts of a sphere with other spheres and with the walls, through parry.
 //!
 //! Where parry is used and why: the independent checker ([`crate::check()`])
-//! and every validation outside the hot loop ask parry3d-f64 for contacts
+//! (and through it `proppack check`, `pack.check()`) asks parry3d-f64 for contacts
 //! (`contact_ball_ball` for two spheres, `contact_halfspace_support_map` for a
 //! sphere and a wall given as a half-space). A parry contact carries exactly
 //! what the force balance of [`super::support`] needs: the signed gap and the

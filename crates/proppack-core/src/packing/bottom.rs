@@ -273,6 +273,7 @@ impl Engine<'_> {
     /// Queues, for every active class, the floor positions next to floor sphere `s`.
     fn floor_candidates_around(&mut self, s: usize, queues: &mut [Queue]) {
         self.gather_for(s);
+        self.mark_active_classes(s);
         for (class, queue) in queues.iter_mut().enumerate() {
             if self.classes[class].active {
                 self.floor_candidates(s, class, queue);
@@ -282,23 +283,23 @@ impl Engine<'_> {
 
     /// Floor positions for a sphere of `class` touching floor sphere `s` and
     /// an older floor sphere or a side wall (neighbours from [`Engine::gather_for`]).
-    fn floor_candidates(&mut self, s: usize, class: usize, queue: &mut Queue) {
+    fn floor_candidates(&self, s: usize, class: usize, queue: &mut Queue) {
         let r = self.classes[class].radius;
         let (ps, rs) = (self.centers[s], self.radii[s]);
         let rho_s = rs + r;
-        self.select_neighbours(rs, r);
+        let bit = 1u16 << class;
         let stamp = self.len() as u32;
         let walls = self.side_walls(r);
         let mut push = |engine: &Self, c: Point, support: Support| {
-            if engine.inside_sideways(c, r) && engine.clear_of_neighbours(c - ps, r) {
+            if engine.inside_sideways(c, r) && engine.clear_for(class, c - ps) {
                 let wall_distance = c.x.min(c.y).min(engine.size[0] - c.x).min(engine.size[1] - c.y);
                 let supports = Supports::new(&[Support::Wall(Wall::Floor), Support::Sphere(s), support]);
                 queue.push(Candidate { center: c, priority: wall_distance, stamp, supports, rule: Rule::FloorFill });
             }
         };
-        for e in &self.neighbours {
+        for e in &self.gathered {
             // Floor spheres touch the floor: their centre height is their radius.
-            if e.id as usize >= s || ps.z + e.rel.z - e.radius > PLACEMENT_TOLERANCE {
+            if e.mask & bit == 0 || e.id as usize >= s || ps.z + e.rel.z - e.radius > PLACEMENT_TOLERANCE {
                 continue;
             }
             if let Some(roots) = two_spheres_plane(ps, rho_s, ps + e.rel, e.radius + r, Z, r) {

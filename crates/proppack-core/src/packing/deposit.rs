@@ -31,72 +31,7 @@ use crate::geometry::tangency::{TripleFrame, sphere_two_planes, two_spheres_plan
 use crate::math::{Point, Real, Vector, X, Y};
 use crate::pack::{Rule, StopReason, Support, Supports};
 
-/// Containers smaller than this (cosine of the cap's angular radius: 0.6 is
-/// about 53 degrees, a neighbour within 1.2 d for equal spheres) are not
-/// tried: small caps rarely hide others, and a margin in angle is worth less
-/// overlap on a small cap. 0.6 and 0.75 cost the same (instruction counts);
-/// 0.9 was slower.
-const MIN_CONTAINER_COS: f64 = 0.6;
-
-/// Margin (on cosines) by which a cap must lie inside another to be dropped.
-/// Every point of the dropped cap's rim then lies at least `delta = 1e-7`
-/// rad inside the container, so a candidate there overlaps the container
-/// by at least `rho_s |rel_k| sin(theta_k) delta / rho_k`. With
-/// `sin(theta_k) >= 0.8` (from [`MIN_CONTAINER_COS`]) that is about 4e-8 d
-/// for equal spheres and 1.7e-9 d at the largest size ratio (50): above the
-/// placement tolerance of 1e-10 d in every case, so dropping is exact.
-const CONTAINMENT_MARGIN: f64 = 1e-7;
-
-const _: () = assert!(MIN_CONTAINER_COS <= 0.6 && CONTAINMENT_MARGIN >= 1e-7 && crate::scene::MAX_SIZE_RATIO <= 50.0);
-
 impl Engine<'_> {
-    /// Sets bit `class` on the gathered neighbours that matter for a new
-    /// sphere of that class next to the centre sphere (radius `rs`): close
-    /// enough to be touched together with it, and not hidden.
-    ///
-    /// Hidden neighbours: every candidate made for the centre sphere lies on
-    /// the sphere `S` of radius `rho_s` around it. A neighbour `k` forbids the
-    /// cap of `S` within `rho_k` of its centre: axis `u_k` (its direction)
-    /// and angular radius `theta_k`, `cos theta_k = power_k / (|rel_k| rho_s)`.
-    /// A candidate touching neighbour `a` lies on the rim of `a`'s cap; if
-    /// that whole cap lies inside the cap of another neighbour `k` (angle
-    /// between the axes `phi <= theta_k - theta_a`, i.e.
-    /// `u_a . u_k >= cos(theta_k - theta_a)`), every such candidate overlaps
-    /// `k`, so `a` generates nothing valid and, since its cap adds nothing to
-    /// `k`'s, it is not needed for the overlap test either. This is exact (it
-    /// never changes the pack), and in a dense pack it removes the ~40 % of
-    /// neighbours buried behind closer ones.
-    fn mark_class(&mut self, class: usize, rs: Real) {
-        let r = self.classes[class].radius;
-        let rho_s = rs + r;
-        let bit = 1u16 << class;
-        let caps = &mut self.caps;
-        caps.clear();
-        caps.extend(self.gathered.iter().map(|n| {
-            let rho = n.radius + r;
-            let limit = rs + rho + r;
-            if n.rr >= limit * limit {
-                // Out of reach for this class: an empty cap.
-                return (Vector::ZERO, 2.0, 0.0);
-            }
-            let len = n.rr.sqrt();
-            let cos = (0.5 * (n.rr + rho_s * rho_s - rho * rho) / (len * rho_s)).clamp(-1.0, 1.0);
-            (n.rel / len, cos, (1.0 - cos * cos).sqrt())
-        }));
-        let containers = &mut self.containers;
-        containers.clear();
-        containers.extend(caps.iter().copied().filter(|&(_, cos, _)| cos <= MIN_CONTAINER_COS));
-        for (n, &(ua, ca, sa)) in self.gathered.iter_mut().zip(caps.iter()) {
-            let hidden = ca > 1.0
-                || containers
-                    .iter()
-                    .any(|&(uk, ck, sk)| ck < ca && ua.dot(uk) >= ck * ca + sk * sa + CONTAINMENT_MARGIN);
-            if !hidden {
-                n.mask |= bit;
-            }
-        }
-    }
-
     /// Places spheres at the lowest valid candidate until none fits.
     pub(super) fn deposit(&mut self) {
         // Above the floor every resting position touches a sphere.
@@ -108,12 +43,7 @@ impl Engine<'_> {
     /// sphere `s` and only older spheres and walls.
     fn candidates_around(&mut self, s: usize, queues: &mut [Queue]) {
         self.gather_for(s);
-        let rs = self.radii[s];
-        for class in 0..self.classes.len() {
-            if self.classes[class].active {
-                self.mark_class(class, rs);
-            }
-        }
+        self.mark_active_classes(s);
         self.three_sphere_candidates(s, queues);
         for (class, queue) in queues.iter_mut().enumerate() {
             if self.classes[class].active {
@@ -127,12 +57,10 @@ impl Engine<'_> {
     fn push_if_valid(&self, s: usize, class: usize, c: Vector, rule: Rule, supports: &[Support], queue: &mut Queue) {
         let r = self.classes[class].radius;
         let center = self.centers[s] + c;
-        let bit = 1u16 << class;
-        let clear = self.gathered.iter().filter(|e| e.mask & bit != 0).all(|e| {
-            let limit = r + e.radius - PLACEMENT_TOLERANCE;
-            (e.rel - c).length_squared() >= limit * limit
-        });
-        if center.z <= self.top_for(r) + PLACEMENT_TOLERANCE && self.inside_sideways(center, r) && clear {
+        if center.z <= self.top_for(r) + PLACEMENT_TOLERANCE
+            && self.inside_sideways(center, r)
+            && self.clear_for(class, c)
+        {
             let stamp = self.len() as u32;
             queue.push(Candidate { center, priority: center.z, stamp, supports: Supports::new(supports), rule });
         }

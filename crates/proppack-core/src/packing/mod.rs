@@ -26,7 +26,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::error::Error;
 use crate::geometry::PLACEMENT_TOLERANCE;
-use crate::math::{Point, Real};
+use crate::math::{Point, Real, Vector};
 use crate::pack::{ClassSummary, Packing, Rule, StopReason, Summary, Supports, Wall, solid_fraction};
 use crate::scene::{self, Options, Scene, TopRule};
 use crate::sizes::{SizeClasses, mass_fractions_from_number};
@@ -102,7 +102,6 @@ pub fn simulate_with(
         observer: &mut observer,
         rng: ChaCha8Rng::seed_from_u64(options.seed),
         gathered: Vec::new(),
-        neighbours: Vec::new(),
         caps: Vec::new(),
         containers: Vec::new(),
     };
@@ -236,13 +235,29 @@ struct Engine<'o> {
     rng: ChaCha8Rng,
     /// Scratch buffer: the neighbours of the newest sphere for any class.
     gathered: Vec<Near>,
-    /// Scratch buffer: the neighbours that matter for one class.
-    neighbours: Vec<Near>,
     /// Scratch buffer for the neighbours' caps (axis, cos, sin).
     caps: Vec<(Point, Real, Real)>,
     /// Scratch buffer for the caps large enough to hide others.
     containers: Vec<(Point, Real, Real)>,
 }
+
+/// Containers smaller than this (cosine of the cap's angular radius: 0.6 is
+/// about 53 degrees, a neighbour within 1.2 d for equal spheres) are not
+/// tried: small caps rarely hide others, and a margin in angle is worth less
+/// overlap on a small cap. 0.6 and 0.75 cost the same (instruction counts);
+/// 0.9 was slower.
+const MIN_CONTAINER_COS: f64 = 0.6;
+
+/// Margin (on cosines) by which a cap must lie inside another to be dropped.
+/// Every point of the dropped cap's rim then lies at least `delta = 1e-7`
+/// rad inside the container, so a candidate there overlaps the container
+/// by at least `rho_s |rel_k| sin(theta_k) delta / rho_k`. With
+/// `sin(theta_k) >= 0.8` (from [`MIN_CONTAINER_COS`]) that is about 4e-8 d
+/// for equal spheres and 1.7e-9 d at the largest size ratio (50): above the
+/// placement tolerance of 1e-10 d in every case, so dropping is exact.
+const CONTAINMENT_MARGIN: f64 = 1e-7;
+
+const _: () = assert!(MIN_CONTAINER_COS <= 0.6 && CONTAINMENT_MARGIN >= 1e-7 && crate::scene::MAX_SIZE_RATIO <= 50.0);
 
 /// Radius of the largest spheres, in internal units.
 const MAX_RADIUS: Real = 0.5;
@@ -347,14 +362,61 @@ impl Engine<'_> {
         self.gathered = gathered;
     }
 
-    /// Fills `self.neighbours` with the gathered spheres that matter for a
-    /// new sphere of radius `r` next to the gathered-around sphere (radius `rp`).
-    fn select_neighbours(&mut self, rp: Real, r: Real) {
-        self.neighbours.clear();
-        self.neighbours.extend(self.gathered.iter().filter(|e| {
-            let limit = rp + e.radius + 2.0 * r;
-            e.rr < limit * limit
+    /// Sets bit `class` on the gathered neighbours that matter for a new
+    /// sphere of that class next to the centre sphere (radius `rs`): close
+    /// enough to be touched together with it, and not hidden.
+    ///
+    /// Hidden neighbours: every candidate made for the centre sphere lies on
+    /// the sphere `S` of radius `rho_s` around it. A neighbour `k` forbids the
+    /// cap of `S` within `rho_k` of its centre: axis `u_k` (its direction)
+    /// and angular radius `theta_k`, `cos theta_k = power_k / (|rel_k| rho_s)`.
+    /// A candidate touching neighbour `a` lies on the rim of `a`'s cap; if
+    /// that whole cap lies inside the cap of another neighbour `k` (angle
+    /// between the axes `phi <= theta_k - theta_a`, i.e.
+    /// `u_a . u_k >= cos(theta_k - theta_a)`), every such candidate overlaps
+    /// `k`, so `a` generates nothing valid and, since its cap adds nothing to
+    /// `k`'s, it is not needed for the overlap test either. This is exact (it
+    /// never changes the pack), and in a dense pack it removes the ~40 % of
+    /// neighbours buried behind closer ones.
+    fn mark_class(&mut self, class: usize, rs: Real) {
+        let r = self.classes[class].radius;
+        let rho_s = rs + r;
+        let bit = 1u16 << class;
+        let caps = &mut self.caps;
+        caps.clear();
+        caps.extend(self.gathered.iter().map(|n| {
+            let rho = n.radius + r;
+            let limit = rs + rho + r;
+            if n.rr >= limit * limit {
+                // Out of reach for this class: an empty cap.
+                return (Vector::ZERO, 2.0, 0.0);
+            }
+            let len = n.rr.sqrt();
+            let cos = (0.5 * (n.rr + rho_s * rho_s - rho * rho) / (len * rho_s)).clamp(-1.0, 1.0);
+            (n.rel / len, cos, (1.0 - cos * cos).sqrt())
         }));
+        let containers = &mut self.containers;
+        containers.clear();
+        containers.extend(caps.iter().copied().filter(|&(_, cos, _)| cos <= MIN_CONTAINER_COS));
+        for (n, &(ua, ca, sa)) in self.gathered.iter_mut().zip(caps.iter()) {
+            let hidden = ca > 1.0
+                || containers
+                    .iter()
+                    .any(|&(uk, ck, sk)| ck < ca && ua.dot(uk) >= ck * ca + sk * sa + CONTAINMENT_MARGIN);
+            if !hidden {
+                n.mask |= bit;
+            }
+        }
+    }
+
+    /// [`Engine::mark_class`] for every active class, around sphere `s`.
+    fn mark_active_classes(&mut self, s: usize) {
+        let rs = self.radii[s];
+        for class in 0..self.classes.len() {
+            if self.classes[class].active {
+                self.mark_class(class, rs);
+            }
+        }
     }
 
     /// The loop both phases share (bottom-layer fill, upper layers): draw
@@ -400,10 +462,12 @@ impl Engine<'_> {
         None
     }
 
-    /// Whether a sphere of radius `r` at `c` (relative to the centre the
-    /// neighbours were gathered around) overlaps none of them.
-    fn clear_of_neighbours(&self, c: Point, r: Real) -> bool {
-        self.neighbours.iter().all(|e| {
+    /// Whether a sphere of `class` at `c` (relative to the centre the
+    /// neighbours were gathered around) overlaps none of the neighbours
+    /// that matter for that class (see [`Engine::mark_class`]).
+    fn clear_for(&self, class: usize, c: Point) -> bool {
+        let (r, bit) = (self.classes[class].radius, 1u16 << class);
+        self.gathered.iter().filter(|e| e.mask & bit != 0).all(|e| {
             let limit = r + e.radius - PLACEMENT_TOLERANCE;
             (e.rel - c).length_squared() >= limit * limit
         })
