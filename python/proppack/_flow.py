@@ -166,7 +166,7 @@ def permeability(
     sample : "mirror" or "buffers", optional
         How the window along a walled flow axis is made periodic: the
         window and its mirror image (default), or the window between layers
-        of free fluid ``buffer`` Sauter diameters long (default 2), ``k``
+        of free fluid ``buffer`` Sauter diameters long (``FLOW_DEFAULTS``), ``k``
         then from the window's own superficial velocity and pressure drop
         (docs/flow.md).
     threads : int, optional

@@ -100,9 +100,19 @@ def test_ctrl_c_stops_a_long_run():
     # The interrupt is repeated every 0.3 s until the run stops, and the step
     # cap ends the run if every one were lost: the suite cannot hang here.
     cell = proppack.lattice("sc", solid_fraction=0.2, cells=(2, 2, 2))
+    # Promptness is counted in work, not seconds: signals are looked at before
+    # each progress report (about every 10 ms of work), so after the first
+    # Ctrl-C at most the report already under way may come.
     started = threading.Event()
     stopped = threading.Event()
-    interrupted_at = []
+    reports = []
+    reports_before = []
+    lock = threading.Lock()
+
+    def progress(*args):
+        with lock:  # counts and interrupts do not interleave
+            reports.append(args[0])
+        started.set()
 
     def interrupt_soon():
         started.wait(60)
@@ -110,8 +120,9 @@ def test_ctrl_c_stops_a_long_run():
         for _ in range(10):
             if stopped.is_set():
                 return
-            interrupted_at.append(time.monotonic())
-            _thread.interrupt_main()
+            with lock:
+                reports_before.append(len(reports))
+                _thread.interrupt_main()
             time.sleep(0.3)
 
     timer = threading.Thread(target=interrupt_soon, daemon=True)
@@ -119,14 +130,13 @@ def test_ctrl_c_stops_a_long_run():
     try:
         with pytest.raises(KeyboardInterrupt):
             proppack.permeability(
-                cell, resolution=16, tolerance=1e-14, max_steps=20_000, progress=lambda *args: started.set()
+                cell, resolution=16, tolerance=1e-14, max_steps=20_000, progress=progress
             )
     finally:
-        stopped_at = time.monotonic()
         stopped.set()
         timer.join()
-    assert interrupted_at, "the run ended before it was interrupted"
-    assert stopped_at - interrupted_at[0] < 1.0
+    assert reports_before, "the run ended before it was interrupted"
+    assert len(reports) - reports_before[0] <= 1, (len(reports), reports_before)
 
 
 def test_fracture_pack_bulk_window_and_conductivity():

@@ -22,23 +22,33 @@ MEDIUM = dict(width=5.0, height=10.0, length=10.0, diameter=0.6, seed=1)
 
 
 def test_interrupt_from_a_thread_stops_promptly():
+    # Promptness in work, not seconds: the run looks at signals before each
+    # progress report (every few milliseconds of work), so after Ctrl-C at
+    # most the report already under way and none after it may come.
     started = threading.Event()
-    interrupted_at = []
+    reports = []
+    reports_before = []
+    lock = threading.Lock()
 
     def interrupt_soon():
         started.wait(30)
         time.sleep(0.2)
-        interrupted_at.append(time.monotonic())
-        _thread.interrupt_main()  # as Ctrl-C does: SIGINT's handler in the main thread
+        with lock:
+            reports_before.append(len(reports))
+            _thread.interrupt_main()  # as Ctrl-C does: SIGINT's handler in the main thread
+
+    def progress(placed, total):
+        with lock:  # counts and interrupts do not interleave
+            reports.append(placed)
+        started.set()
 
     timer = threading.Thread(target=interrupt_soon, daemon=True)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        proppack.simulate(**HUGE, progress=lambda placed, total: started.set())
-    stopped_at = time.monotonic()
+        proppack.simulate(**HUGE, progress=progress)
     timer.join()
-    assert interrupted_at, "the run ended before it was interrupted"
-    assert stopped_at - interrupted_at[0] < 1.0
+    assert reports_before, "the run ended before it was interrupted"
+    assert len(reports) - reports_before[0] <= 1, (len(reports), reports_before)
 
 
 def test_interrupt_without_progress_callback():
@@ -57,7 +67,10 @@ def test_interrupt_without_progress_callback():
             proppack.simulate(**HUGE)
     finally:
         timer.cancel()
-    assert fired and time.monotonic() - fired[0] < 1.0
+    # Without a callback nothing counts the checks, so this bound is in
+    # seconds, loose enough for a loaded machine: an interrupt seen only at
+    # the end would take the whole run (several seconds, and it fails here).
+    assert fired and time.monotonic() - fired[0] < 3.0
     assert time.monotonic() - start < 5.0
     # Still usable afterwards.
     proppack.simulate(**MEDIUM, max_particles=100).check()

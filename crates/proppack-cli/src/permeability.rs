@@ -8,7 +8,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use proppack_core::analysis::Axis;
+use proppack_core::analysis::{Axis, DEFAULT_BULK_MARGIN_DIAMETERS};
 use proppack_core::flow::{
     self, DEFAULT_RESOLUTION, Extrapolated, FlowOptions, FlowResult, FlowStatus, Sample, WallTreatment,
 };
@@ -34,36 +34,36 @@ pub struct Args {
     /// (bounce-back on the voxel image).
     #[arg(long, value_enum, default_value_t = Boundary::Interpolated)]
     boundary: Boundary,
-    /// Relaxation time tau [default: 1; the steady state does not depend on it].
-    #[arg(long, allow_hyphen_values = true)]
-    tau: Option<f64>,
-    /// Convergence tolerance on the relative change of the mean flow over 50 steps [default: 1e-6].
-    #[arg(long, allow_hyphen_values = true)]
-    tolerance: Option<f64>,
-    /// Stop unconverged after this many steps [default: 200000].
-    #[arg(long, value_parser = values::count(1, u64::MAX))]
-    max_steps: Option<u64>,
+    /// Relaxation time tau (the steady state does not depend on it).
+    #[arg(long, allow_hyphen_values = true, default_value_t = flow::DEFAULT_TAU)]
+    tau: f64,
+    /// Convergence tolerance on the relative change of the mean flow over 50 steps.
+    #[arg(long, allow_hyphen_values = true, default_value_t = flow::DEFAULT_TOLERANCE)]
+    tolerance: f64,
+    /// Stop unconverged after this many steps.
+    #[arg(long, value_parser = values::count(1, u64::MAX), default_value_t = flow::DEFAULT_MAX_STEPS as u64)]
+    max_steps: u64,
     /// Bulk margin in Sauter diameters: sample windows end this far from the
-    /// floor and the top of the pack [default: 2].
-    #[arg(long, allow_hyphen_values = true)]
-    margin: Option<f64>,
+    /// floor and the top of the pack.
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_BULK_MARGIN_DIAMETERS)]
+    margin: f64,
     /// How the window along a walled flow axis is made periodic: mirror
     /// (the window and its mirror image) or buffers (free fluid before and
-    /// after it, k from the window's own pressure drop) [default: mirror].
-    #[arg(long, value_name = "NAME", value_parser = values::SAMPLE)]
-    sample: Option<Sample>,
+    /// after it, k from the window's own pressure drop).
+    #[arg(long, value_name = "NAME", value_parser = values::SAMPLE, default_value = Sample::default().name())]
+    sample: Sample,
     /// With --sample buffers: free fluid before and after the window, in
-    /// Sauter diameters [default: 2].
-    #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    buffer: Option<f64>,
+    /// Sauter diameters.
+    #[arg(long, value_name = "D", allow_hyphen_values = true, default_value_t = flow::DEFAULT_BUFFER)]
+    buffer: f64,
     /// Run a second time at 2/3 of the resolution and extrapolate (second
     /// order): k at both resolutions, the extrapolated k and the estimated
     /// error of the fine run.
     #[arg(long, conflicts_with_all = ["field", "stop_after"])]
     richardson: bool,
-    /// Refuse lattices above this many nodes [default: 5e7].
-    #[arg(long, value_parser = values::count(1, u64::MAX))]
-    node_limit: Option<u64>,
+    /// Refuse lattices above this many nodes.
+    #[arg(long, value_parser = values::count(1, u64::MAX), default_value_t = flow::DEFAULT_NODE_LIMIT as u64)]
+    node_limit: u64,
     /// Worker threads [default: one per core]; the result does not depend on it.
     #[arg(long, value_parser = values::count(1, 1024))]
     threads: Option<u64>,
@@ -102,7 +102,6 @@ enum Boundary {
 
 impl Args {
     fn options(&self) -> FlowOptions {
-        let defaults = FlowOptions::default();
         FlowOptions {
             axis: match self.axis {
                 FlowAxis::X => Axis::X,
@@ -114,16 +113,16 @@ impl Args {
                 Boundary::Halfway => WallTreatment::Halfway,
                 Boundary::Interpolated => WallTreatment::Interpolated,
             },
-            tau: self.tau.unwrap_or(defaults.tau),
-            tolerance: self.tolerance.unwrap_or(defaults.tolerance),
-            max_steps: self.max_steps.map_or(defaults.max_steps, to_usize),
-            margin: self.margin.unwrap_or(defaults.margin),
-            sample: self.sample.unwrap_or(defaults.sample),
-            buffer: self.buffer.unwrap_or(defaults.buffer),
-            node_limit: self.node_limit.map_or(defaults.node_limit, to_usize),
+            tau: self.tau,
+            tolerance: self.tolerance,
+            max_steps: to_usize(self.max_steps),
+            margin: self.margin,
+            sample: self.sample,
+            buffer: self.buffer,
+            node_limit: to_usize(self.node_limit),
             threads: self.threads.map(to_usize),
             keep_velocity: self.field.is_some(),
-            ..defaults
+            ..FlowOptions::default()
         }
     }
 }

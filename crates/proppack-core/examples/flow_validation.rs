@@ -13,8 +13,9 @@
 //! buffers on random packs), `anisotropy` (k_y against k_z of one random
 //! pack at 8 and 12 nodes per d), `lattices` (k/d^2 of the regular forms
 //! the cubic lattice can take, for docs/lattices.md), `default [RES...]`
-//! (the default scene, one thread). No argument: all but `default`,
-//! `samples` and `anisotropy` (the long ones).
+//! (the default scene, one thread), `convergence` (the error of stopping at
+//! each tolerance, against runs converged to 1e-8). No argument: all but
+//! `default`, `samples`, `anisotropy` and `convergence` (the long ones).
 
 use std::fmt::Write as _;
 use std::ops::ControlFlow;
@@ -269,7 +270,7 @@ fn lattices() {
         let pack = cell(form, form.close_packing(), 1);
         let d = 2.0 * pack.radii[0];
         for res in [12.0, 16.0] {
-            let options = FlowOptions { resolution: res, tolerance: 1e-5, max_steps: 20_000, ..FlowOptions::default() };
+            let options = FlowOptions { resolution: res, max_steps: 20_000, ..FlowOptions::default() };
             match permeability(&pack, &options) {
                 Ok(r) if r.converged() => println!(
                     "| {} | {:.4} | {:.2} | {:.4e} | {} |",
@@ -362,6 +363,44 @@ fn default_scene(resolutions: &[f64]) {
     }
 }
 
+/// The error of stopping at each tolerance against the same run converged
+/// to 1e-8 (k of the last check where 1e-8 is never met: the creep of some
+/// cells), one thread: what the default tolerance is chosen from.
+fn convergence() {
+    const TOLERANCES: [f64; 5] = [1e-4, 3e-5, 1e-5, 3e-6, 1e-6];
+    println!("\n### Convergence in time: steps and k/k(1e-8) - 1 when stopped at each tolerance\n");
+    println!("| case | nodes per d | walls | steps to 1e-8 | 1e-4 | 3e-5 | 1e-5 | 3e-6 | 1e-6 |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let row = |name: &str, pack: &Packing, resolution: f64, walls: WallTreatment| {
+        let base = FlowOptions { resolution, walls, max_steps: 40_000, threads: Some(1), ..FlowOptions::default() };
+        let reference = permeability(pack, &FlowOptions { tolerance: 1e-8, ..base.clone() }).expect("run");
+        let mut line = format!(
+            "| {name} | {resolution} | {} | {}{} ",
+            walls.name(),
+            reference.steps,
+            if reference.converged() { "" } else { " (not met)" }
+        );
+        for tolerance in TOLERANCES {
+            let r = permeability(pack, &FlowOptions { tolerance, ..base.clone() }).expect("run");
+            write!(line, "| {} steps, {:+.1e} ", r.steps, r.k_last / reference.k_last - 1.0)
+                .expect("a String takes it");
+        }
+        println!("{line}|");
+    };
+    for resolution in [8.0, 16.0, 24.0] {
+        for walls in TREATMENTS {
+            row("SC c = 0.216", &cell(Form::Cubic, 0.216, 1), resolution, walls);
+            row("SC c = 0.125", &cell(Form::Cubic, 0.125, 1), resolution, walls);
+            row("BCC c = 0.125", &cell(Form::Bcc, 0.125, 1), resolution, walls);
+        }
+    }
+    let fracture =
+        simulate(&Scene::new(8.0, HEIGHT, 14.0, 1.0).with_periodic(Periodic::Y), &Options::with_seed(1)).expect("pack");
+    for resolution in [6.0, 8.0] {
+        row("fracture 8 d, seed 1", &fracture, resolution, WallTreatment::Interpolated);
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let all = args.is_empty();
@@ -414,6 +453,9 @@ fn main() {
             .collect();
         let all = [(Axis::Z, 8.0), (Axis::Y, 8.0), (Axis::Z, 12.0), (Axis::Y, 12.0)];
         anisotropy(if runs.is_empty() { &all } else { &runs });
+    }
+    if args.iter().any(|a| a == "convergence") {
+        convergence();
     }
     if let Some(at) = args.iter().position(|a| a == "default") {
         // `default [RESOLUTION...]`: the resolutions that follow (6 and 8 when none).

@@ -80,13 +80,15 @@ struct Rates {
     wp: Real,
     wm: Real,
     gp: Real,
-    force: [Real; 3],
     half_force: [Real; 3],
-    /// `gp w_0 3`: the force term of the rest population is this times `u.F`.
-    rest_force: Real,
-    /// `c_i . F` of the first velocity `i = 2 p + 1` of each pair `p`.
-    cf: [Real; 9],
-    /// `gm s-` of each pair: its antisymmetric force term, constant.
+    force: [Real; 3],
+    /// `(1 - w+) / 2`: weight of `h_i + h_o` in the new symmetric part.
+    keep_plus: Real,
+    /// `(1 - w-) / 2`: weight of `h_i - h_o` in the new antisymmetric part.
+    keep_minus: Real,
+    /// `9 g+ w c_i.F` of each pair `p` (`i = 2 p + 1`): the force term linear in `c.u`.
+    linear_force: [Real; 9],
+    /// `3 g- w c_i.F` of each pair: its antisymmetric force term, constant.
     odd_force: [Real; 9],
 }
 
@@ -94,128 +96,160 @@ impl Rates {
     fn new(k: &Collision) -> Rates {
         let (wp, wm, f) = (k.omega_plus, k.omega_minus, k.force);
         let (gp, gm) = (1.0 - 0.5 * wp, 1.0 - 0.5 * wm);
-        let cf = std::array::from_fn(|p| {
+        let cf: [Real; 9] = std::array::from_fn(|p| {
             let c = CF[2 * p + 1];
             c[0] * f[0] + c[1] * f[1] + c[2] * f[2]
         });
-        let odd_force = std::array::from_fn(|p| gm * (W[2 * p + 1] * 3.0 * cf[p]));
-        Rates { wp, wm, gp, force: f, half_force: f.map(|f| 0.5 * f), rest_force: gp * W[0] * 3.0, cf, odd_force }
-    }
-}
-
-/// `c . v` for a lattice velocity `c` known at compile time: only its
-/// non-zero components, in axis order (the same value, bit for bit, as the
-/// full sum, whose other terms are exact zeros).
-#[inline]
-fn dot_c(c: [i32; 3], v: [Real; 3]) -> Real {
-    let mut sum = None;
-    for a in 0..3 {
-        let term = match c[a] {
-            0 => continue,
-            1 => v[a],
-            _ => -v[a],
-        };
-        sum = Some(match sum {
-            None => term,
-            Some(s) => s + term,
-        });
-    }
-    sum.unwrap_or(0.0)
-}
-
-/// Adds `c_q h_q` to the momentum of every lane (non-zero components only).
-#[inline]
-fn add_momentum<const I: usize>(h: &Tile, m: &mut [[Real; TILE]; 3]) {
-    for a in 0..3 {
-        match C[I][a] {
-            0 => {}
-            1 => (0..TILE).for_each(|l| m[a][l] += h[I][l]),
-            _ => (0..TILE).for_each(|l| m[a][l] -= h[I][l]),
+        Rates {
+            wp,
+            wm,
+            gp,
+            half_force: f.map(|f| 0.5 * f),
+            force: f,
+            keep_plus: 0.5 * (1.0 - wp),
+            keep_minus: 0.5 * (1.0 - wm),
+            linear_force: std::array::from_fn(|p| 9.0 * gp * W[2 * p + 1] * cf[p]),
+            odd_force: std::array::from_fn(|p| 3.0 * gm * W[2 * p + 1] * cf[p]),
         }
     }
 }
 
-/// What every pair of a lane needs: `drho`, `rho`, `u`, `u.u`, `3 w rho` per weight class.
+/// One quantity on every lane of a tile.
+type Lanes = [Real; TILE];
+
+/// `c_i . u` of the first velocity `i = 2 p + 1` of pair `p`: the axes of
+/// its non-zero components and whether the second one is negative (faces
+/// have one component: `first == second`).
+const PAIR_AXES: [(usize, usize, bool); 9] = [
+    (0, 0, false),
+    (1, 1, false),
+    (2, 2, false),
+    (0, 1, false),
+    (0, 1, true),
+    (0, 2, false),
+    (0, 2, true),
+    (1, 2, false),
+    (1, 2, true),
+];
+
+const _: () = {
+    // PAIR_AXES spells out C.
+    let mut p = 0;
+    while p < 9 {
+        let (a, b, minus) = PAIR_AXES[p];
+        let c = C[2 * p + 1];
+        let mut axis = 0;
+        while axis < 3 {
+            let expected = if axis == a || axis == b { if axis == b && a != b && minus { -1 } else { 1 } } else { 0 };
+            assert!(c[axis] == expected && C[2 * p + 2][axis] == -expected);
+            axis += 1;
+        }
+        p += 1;
+    }
+};
+
+/// What the relaxation of every pair needs, per lane: `u`, and the parts of
+/// the new populations that depend on the weight class only (index 0 for
+/// the faces, `w = 1/18`, 1 for the edges, `w = 1/36`).
 struct Moments {
-    drho: [Real; TILE],
-    rho: [Real; TILE],
-    u: [[Real; TILE]; 3],
-    uu: [Real; TILE],
-    uf: [Real; TILE],
-    /// `w rho 3` for the face (`w = 1/18`) and edge (`w = 1/36`) velocities.
-    wr3: [[Real; TILE]; 2],
+    u: [Lanes; 3],
+    /// `w (w+ drho - 3/2 w+ rho u.u - 3 g+ u.F)`: the part of the new
+    /// symmetric population that does not depend on the direction.
+    base: [Lanes; 2],
+    /// `9/2 w w+ rho`: times `(c.u)^2` in the new symmetric population.
+    square: [Lanes; 2],
+    /// `3 w w- rho`: times `c.u` in the new antisymmetric population.
+    linear: [Lanes; 2],
 }
 
-/// TRT relaxation of the pair `(I, I + 1)` of opposite velocities, all lanes.
+/// TRT relaxation of pair `P`, all lanes, with `h_i + h_o` stored in
+/// `h[i]` and `h_i - h_o` in `h[o]` (`i = 2 P + 1`, `o = i + 1`):
+///
+/// `h_i + h_o = 2 h+`, and the new `h+ = (1 - w+) h+ + w+ e+ + g+ s+`
+/// = `keep_plus (h_i + h_o) + base + c.u (square c.u + linear_force)`;
+/// the new `h- = keep_minus (h_i - h_o) + linear c.u + odd_force`.
 #[inline]
-fn relax_pair<const I: usize>(h: &mut Tile, n: &Moments, r: &Rates) {
-    let o = I + 1;
-    let p = I / 2;
-    let w = W[I];
-    let class = usize::from(I > 6);
-    let (cf, odd_force) = (r.cf[p], r.odd_force[p]);
+fn relax_pair<const P: usize>(h: &mut Tile, n: &Moments, r: &Rates) {
+    let (i, o) = (2 * P + 1, 2 * P + 2);
+    let (a, b, minus) = PAIR_AXES[P];
+    let class = usize::from(P >= 3);
+    let (base, square, linear) = (&n.base[class], &n.square[class], &n.linear[class]);
+    let (linear_force, odd_force) = (r.linear_force[P], r.odd_force[P]);
     for l in 0..TILE {
-        let cu = dot_c(C[I], [n.u[0][l], n.u[1][l], n.u[2][l]]);
-        let eq_plus = w * (n.drho[l] + n.rho[l] * (4.5 * cu * cu - 1.5 * n.uu[l]));
-        let eq_minus = n.wr3[class][l] * cu;
-        let s_plus = w * (9.0 * cu * cf - 3.0 * n.uf[l]);
-        let hp = 0.5 * (h[I][l] + h[o][l]);
-        let hm = 0.5 * (h[I][l] - h[o][l]);
-        let np = hp - r.wp * (hp - eq_plus) + r.gp * s_plus;
-        let nm = hm - r.wm * (hm - eq_minus) + odd_force;
-        h[I][l] = np + nm;
-        h[o][l] = np - nm;
+        let cu = if a == b {
+            n.u[a][l]
+        } else if minus {
+            n.u[a][l] - n.u[b][l]
+        } else {
+            n.u[a][l] + n.u[b][l]
+        };
+        let plus = r.keep_plus * h[i][l] + base[l] + cu * (square[l] * cu + linear_force);
+        let minus = r.keep_minus * h[o][l] + linear[l] * cu + odd_force;
+        h[i][l] = plus + minus;
+        h[o][l] = plus - minus;
     }
+}
+
+/// Lane-wise `a + b`.
+#[inline]
+fn add(a: &Lanes, b: &Lanes) -> Lanes {
+    std::array::from_fn(|l| a[l] + b[l])
 }
 
 /// Relaxes the populations of a tile of nodes in place (every lane, the
 /// padding too: lanes are independent).
 #[inline]
 fn collide(h: &mut Tile, r: &Rates) {
-    let mut drho = [0.0; TILE];
-    for q in 0..Q {
+    // Sums and differences of the opposite pairs, in place: the moments and
+    // the relaxation both work on them.
+    for p in 0..9 {
+        let (i, o) = (2 * p + 1, 2 * p + 2);
         for l in 0..TILE {
-            drho[l] += h[q][l];
+            let (x, y) = (h[i][l], h[o][l]);
+            h[i][l] = x + y;
+            h[o][l] = x - y;
         }
     }
-    let mut m = [[0.0; TILE]; 3];
-    add_momentum::<1>(h, &mut m);
-    add_momentum::<2>(h, &mut m);
-    add_momentum::<3>(h, &mut m);
-    add_momentum::<4>(h, &mut m);
-    add_momentum::<5>(h, &mut m);
-    add_momentum::<6>(h, &mut m);
-    add_momentum::<7>(h, &mut m);
-    add_momentum::<8>(h, &mut m);
-    add_momentum::<9>(h, &mut m);
-    add_momentum::<10>(h, &mut m);
-    add_momentum::<11>(h, &mut m);
-    add_momentum::<12>(h, &mut m);
-    add_momentum::<13>(h, &mut m);
-    add_momentum::<14>(h, &mut m);
-    add_momentum::<15>(h, &mut m);
-    add_momentum::<16>(h, &mut m);
-    add_momentum::<17>(h, &mut m);
-    add_momentum::<18>(h, &mut m);
-    let rho = drho.map(|d| 1.0 + d);
-    let f = r.force;
-    let u: [[Real; TILE]; 3] = std::array::from_fn(|a| std::array::from_fn(|l| (m[a][l] + r.half_force[a]) / rho[l]));
-    let uu = std::array::from_fn(|l| u[0][l] * u[0][l] + u[1][l] * u[1][l] + u[2][l] * u[2][l]);
-    let uf = std::array::from_fn(|l| u[0][l] * f[0] + u[1][l] * f[1] + u[2][l] * f[2]);
-    let wr3 = [W[1], W[7]].map(|w| std::array::from_fn(|l| w * rho[l] * 3.0));
-    for l in 0..TILE {
-        h[0][l] += -r.wp * (h[0][l] - W[0] * (drho[l] - 1.5 * rho[l] * uu[l])) - r.rest_force * uf[l];
+    let d = |p: usize| &h[2 * p + 2];
+    // drho = h_0 + sum of the pair sums; rho u = sum over pairs of c_i (h_i - h_o).
+    let mut drho = h[0];
+    for p in 0..9 {
+        drho = add(&drho, &h[2 * p + 1]);
     }
-    let n = Moments { drho, rho, u, uu, uf, wr3 };
+    let sub = |a: &Lanes, b: &Lanes| -> Lanes { std::array::from_fn(|l| a[l] - b[l]) };
+    let m = [
+        add(&add(&add(&add(d(0), d(3)), d(4)), d(5)), d(6)),
+        add(&add(&sub(&add(d(1), d(3)), d(4)), d(7)), d(8)),
+        sub(&add(&sub(&add(d(2), d(5)), d(6)), d(7)), d(8)),
+    ];
+    let rho: Lanes = drho.map(|d| 1.0 + d);
+    let inv: Lanes = rho.map(|r| 1.0 / r);
+    let f = r.force;
+    let u: [Lanes; 3] = std::array::from_fn(|a| std::array::from_fn(|l| (m[a][l] + r.half_force[a]) * inv[l]));
+    let base: Lanes = std::array::from_fn(|l| {
+        let uu = u[0][l] * u[0][l] + u[1][l] * u[1][l] + u[2][l] * u[2][l];
+        let uf = u[0][l] * f[0] + u[1][l] * f[1] + u[2][l] * f[2];
+        r.wp * (drho[l] - 1.5 * rho[l] * uu) - 3.0 * r.gp * uf
+    });
+    for l in 0..TILE {
+        h[0][l] = (1.0 - r.wp) * h[0][l] + W[0] * base[l];
+    }
+    let classes = |scale: Real, of: &Lanes| -> [Lanes; 2] { [W[1], W[7]].map(|w| of.map(|x| w * scale * x)) };
+    let n = Moments {
+        base: [W[1], W[7]].map(|w| base.map(|x| w * x)),
+        square: classes(4.5 * r.wp, &rho),
+        linear: classes(3.0 * r.wm, &rho),
+        u,
+    };
+    relax_pair::<0>(h, &n, r);
     relax_pair::<1>(h, &n, r);
+    relax_pair::<2>(h, &n, r);
     relax_pair::<3>(h, &n, r);
+    relax_pair::<4>(h, &n, r);
     relax_pair::<5>(h, &n, r);
+    relax_pair::<6>(h, &n, r);
     relax_pair::<7>(h, &n, r);
-    relax_pair::<9>(h, &n, r);
-    relax_pair::<11>(h, &n, r);
-    relax_pair::<13>(h, &n, r);
-    relax_pair::<15>(h, &n, r);
-    relax_pair::<17>(h, &n, r);
+    relax_pair::<8>(h, &n, r);
 }
 
 /// The state of a run: one population array and the saved values of the
@@ -379,20 +413,24 @@ fn odd_block(mesh: &Mesh, rates: &Rates, saved: &[AtomicU64], block: usize, pop:
         let lanes = TILE.min(count - start);
         let pull: &[u32] = &mesh.pull[18 * (first + start)..18 * (first + start + lanes)];
         let mut h: Tile = [[0.0; TILE]; Q];
-        for (l, pull) in pull.chunks_exact(18).enumerate() {
+        for l in 0..lanes {
             h[0][l] = load(&pop[own + start + l]);
-            for q in 1..Q {
-                h[q][l] = load(&pop[pull[q - 1] as usize]);
+        }
+        for q in 1..Q {
+            for l in 0..lanes {
+                h[q][l] = load(&pop[pull[18 * l + q - 1] as usize]);
             }
         }
         let (tile_links, tile_saved) = links.tile(first + start);
         rebuild(&mut h, first + start, tile_links, tile_saved);
         collide(&mut h, rates);
         save(&h, first + start, tile_links, tile_saved);
-        for (l, pull) in pull.chunks_exact(18).enumerate() {
+        for l in 0..lanes {
             store(&pop[own + start + l], h[0][l]);
-            for q in 1..Q {
-                store(&pop[pull[opposite(q) - 1] as usize], h[q][l]);
+        }
+        for q in 1..Q {
+            for l in 0..lanes {
+                store(&pop[pull[18 * l + opposite(q) - 1] as usize], h[q][l]);
             }
         }
     }

@@ -14,7 +14,7 @@ use super::d3q19::{C, Q, opposite};
 /// nodes, direction-major inside a block (`[block][q][lane]`), so that a
 /// block is one contiguous chunk for a thread and each direction streams
 /// through memory.
-pub(crate) const BLOCK: usize = 256;
+pub(crate) const BLOCK: usize = 1024;
 
 /// Index of population `q` of fluid node `node` in a population array.
 #[inline]

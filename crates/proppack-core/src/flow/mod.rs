@@ -167,8 +167,15 @@ pub const DEFAULT_RESOLUTION: Real = 12.0;
 pub const DEFAULT_TAU: Real = 1.0;
 /// Smallest accepted resolution.
 pub const MIN_RESOLUTION: Real = 4.0;
-/// Default [`FlowOptions::tolerance`].
-pub const DEFAULT_TOLERANCE: Real = 1e-6;
+/// Default [`FlowOptions::tolerance`]. Against runs converged to 1e-8, a run
+/// stopped at 1e-5 was within 1e-4 of its steady k on every case measured
+/// (periodic arrays at 8 to 24 nodes per diameter, a random fracture pack),
+/// a hundredth of the lattice's own error at the resolutions that reach 1 %,
+/// in half the steps of 1e-6 on the random pack (BENCHMARKS.md,
+/// "Convergence in time").
+pub const DEFAULT_TOLERANCE: Real = 1e-5;
+/// Default [`FlowOptions::max_steps`].
+pub const DEFAULT_MAX_STEPS: usize = 200_000;
 /// Default [`FlowOptions::node_limit`]: 50 million lattice nodes in the box
 /// (about 19 GB at most, when all of them are fluid).
 pub const DEFAULT_NODE_LIMIT: usize = 50_000_000;
@@ -234,8 +241,8 @@ impl Default for FlowOptions {
             walls: WallTreatment::default(),
             tau: DEFAULT_TAU,
             tolerance: DEFAULT_TOLERANCE,
-            max_steps: 200_000,
-            margin: 2.0,
+            max_steps: DEFAULT_MAX_STEPS,
+            margin: crate::analysis::DEFAULT_BULK_MARGIN_DIAMETERS,
             window: None,
             sample: Sample::Mirror,
             buffer: DEFAULT_BUFFER,
