@@ -41,7 +41,7 @@ use rayon::prelude::*;
 use crate::math::Real;
 
 use super::d3q19::{C, Q, W, opposite};
-use super::mesh::{BLOCK, Link, Mesh, Rule};
+use super::mesh::{BLOCK, Link, Mesh, Rule, TILE};
 
 /// The relaxation rates and the body force of a run.
 #[derive(Debug, Clone, Copy)]
@@ -64,15 +64,8 @@ const CF: [[Real; 3]; Q] = {
     out
 };
 
-/// Lanes of a tile: the collision works on this many nodes at once, one
-/// array per quantity, so that the compiler turns each line into SIMD
-/// instructions across nodes. Divides [`BLOCK`].
-const TILE: usize = 8;
-
 /// The populations of a tile of nodes, `h[q][lane]`.
 type Tile = [[Real; TILE]; Q];
-
-const _: () = assert!(BLOCK % TILE == 0);
 
 /// Per-run constants of the collision, derived once from [`Collision`].
 #[derive(Debug, Clone, Copy)]
@@ -323,28 +316,25 @@ impl Populations {
     }
 }
 
-/// The wall links of a block as a cursor: those of each tile in turn.
-struct Links<'a> {
-    all: &'a [Link],
-    saved: &'a [AtomicU64],
-    next: usize,
+/// The wall links of the tile of nodes `first..first + TILE`, and the saved
+/// value of each.
+#[inline]
+fn tile_links<'a>(mesh: &'a Mesh, saved: &'a [AtomicU64], first: usize) -> (&'a [Link], &'a [AtomicU64]) {
+    let tile = first / TILE;
+    let range = mesh.link_start[tile] as usize..mesh.link_start[tile + 1] as usize;
+    (&mesh.links[range.clone()], &saved[range])
 }
 
-impl<'a> Links<'a> {
-    fn of_block(mesh: &'a Mesh, saved: &'a [AtomicU64], block: usize) -> Links<'a> {
-        let range = mesh.link_start[block] as usize..mesh.link_start[block + 1] as usize;
-        Links { all: &mesh.links[range.clone()], saved: &saved[range], next: 0 }
+/// `opposite` as a table, for directions known only at run time (no branches).
+const OPPOSITE: [usize; Q] = {
+    let mut out = [0; Q];
+    let mut q = 0;
+    while q < Q {
+        out[q] = opposite(q);
+        q += 1;
     }
-
-    /// The links of nodes `first..first + TILE` (and the saved value of each).
-    fn tile(&mut self, first: usize) -> (&'a [Link], &'a [AtomicU64]) {
-        let from = self.next;
-        while self.next < self.all.len() && (self.all[self.next].node as usize) < first + TILE {
-            self.next += 1;
-        }
-        (&self.all[from..self.next], &self.saved[from..self.next])
-    }
-}
+    out
+};
 
 /// Rebuilds the wall populations of a tile (before the collision) from the
 /// streamed values and the saved ones; see [`Rule`].
@@ -352,12 +342,15 @@ impl<'a> Links<'a> {
 fn rebuild(h: &mut Tile, first: usize, links: &[Link], saved: &[AtomicU64]) {
     for (link, saved) in links.iter().zip(saved) {
         let (l, j) = (link.node as usize - first, usize::from(link.dir));
-        let (a, b, c) = (h[j][l], h[opposite(j)][l], load(saved));
+        let (a, b, c) = (h[j][l], h[OPPOSITE[j]][l], load(saved));
         let k = link.weight;
-        h[j][l] = match link.rule {
-            Rule::Central => a + k * b - k * c,
-            Rule::Linear => k * a + (1.0 - k) * c,
-        };
+        // Both formulas, blended by a 0/1 factor: the rule varies from link
+        // to link, and a branch on it would be mispredicted often. `1 x + 0 y`
+        // is `x` exactly for finite `y`.
+        let central = a + k * b - k * c;
+        let linear = k * a + (1.0 - k) * c;
+        let s = Real::from(u8::from(link.rule == Rule::Central));
+        h[j][l] = s * central + (1.0 - s) * linear;
     }
 }
 
@@ -374,7 +367,6 @@ fn save(h: &Tile, first: usize, links: &[Link], saved: &[AtomicU64]) {
 fn even_block(mesh: &Mesh, rates: &Rates, saved: &[AtomicU64], block: usize, chunk: &mut [AtomicU64; Q * BLOCK]) {
     let first = block * BLOCK;
     let count = BLOCK.min(mesh.fluid - first);
-    let mut links = Links::of_block(mesh, saved, block);
     for start in (0..count).step_by(TILE) {
         let mut h: Tile = [[0.0; TILE]; Q];
         for q in 0..Q {
@@ -382,7 +374,7 @@ fn even_block(mesh: &Mesh, rates: &Rates, saved: &[AtomicU64], block: usize, chu
                 h[q][l] = Real::from_bits(*chunk[q * BLOCK + start + l].get_mut());
             }
         }
-        let (tile_links, tile_saved) = links.tile(first + start);
+        let (tile_links, tile_saved) = tile_links(mesh, saved, first + start);
         rebuild(&mut h, first + start, tile_links, tile_saved);
         collide(&mut h, rates);
         save(&h, first + start, tile_links, tile_saved);
@@ -408,7 +400,6 @@ fn odd_block(mesh: &Mesh, rates: &Rates, saved: &[AtomicU64], block: usize, pop:
     let first = block * BLOCK;
     let count = BLOCK.min(mesh.fluid - first);
     let own = block * Q * BLOCK;
-    let mut links = Links::of_block(mesh, saved, block);
     for start in (0..count).step_by(TILE) {
         let lanes = TILE.min(count - start);
         let pull: &[u32] = &mesh.pull[18 * (first + start)..18 * (first + start + lanes)];
@@ -421,7 +412,7 @@ fn odd_block(mesh: &Mesh, rates: &Rates, saved: &[AtomicU64], block: usize, pop:
                 h[q][l] = load(&pop[pull[18 * l + q - 1] as usize]);
             }
         }
-        let (tile_links, tile_saved) = links.tile(first + start);
+        let (tile_links, tile_saved) = tile_links(mesh, saved, first + start);
         rebuild(&mut h, first + start, tile_links, tile_saved);
         collide(&mut h, rates);
         save(&h, first + start, tile_links, tile_saved);

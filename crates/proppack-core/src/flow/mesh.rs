@@ -16,6 +16,12 @@ use super::d3q19::{C, Q, opposite};
 /// through memory.
 pub(crate) const BLOCK: usize = 1024;
 
+/// Nodes of a tile: the kernel collides this many nodes at once (one lane
+/// each), and the wall links are indexed by tile. Divides [`BLOCK`].
+pub(crate) const TILE: usize = 8;
+
+const _: () = assert!(BLOCK % TILE == 0);
+
 /// Index of population `q` of fluid node `node` in a population array.
 #[inline]
 pub(crate) const fn slot(node: usize, q: usize) -> usize {
@@ -122,7 +128,8 @@ pub(crate) struct Mesh {
     pub wall_links: usize,
     /// The links that are not plain bounce-back, sorted by node.
     pub links: Vec<Link>,
-    /// `links[link_start[b]..link_start[b + 1]]` belong to population block `b`.
+    /// `links[link_start[t]..link_start[t + 1]]` belong to the nodes of tile
+    /// `t` (nodes `TILE t..TILE (t + 1)`).
     pub link_start: Vec<u32>,
 }
 
@@ -353,13 +360,13 @@ pub(crate) fn mesh(domain: &Domain, walls: WallTreatment) -> Mesh {
             }
         }
     }
-    let blocks = fluid.div_ceil(BLOCK);
-    let mut link_start = vec![0u32; blocks + 1];
+    let tiles = fluid.div_ceil(TILE);
+    let mut link_start = vec![0u32; tiles + 1];
     for link in &links {
-        link_start[link.node as usize / BLOCK + 1] += 1;
+        link_start[link.node as usize / TILE + 1] += 1;
     }
-    for b in 0..blocks {
-        link_start[b + 1] += link_start[b];
+    for t in 0..tiles {
+        link_start[t + 1] += link_start[t];
     }
     Mesh { fluid, cell, pull, wall_links, links, link_start }
 }
