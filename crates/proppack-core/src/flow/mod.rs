@@ -663,10 +663,21 @@ fn run(
     let mut interrupted = None;
     // The observer (Ctrl-C, progress bars) is called about every 10 ms of work.
     let observe_every = (OBSERVE_NODE_UPDATES / mesh.fluid.max(1)).clamp(1, CHECK_INTERVAL);
+    // The flow is measured as the mean of two consecutive steps: nodes whose
+    // every link with a component along the flow ends in a wall swing
+    // between two states forever (bounce-back reverses their momentum, the
+    // force adds to it), and one step alone would count one phase of it
+    // (9 % of k on a coarse random pack). `last` holds the sums of the
+    // latest step measured.
+    let mut last: Option<(Real, Real)> = None;
     while steps < options.max_steps {
         let batch = CHECK_INTERVAL.min(options.max_steps - steps);
+        let mut before = if batch == 1 { last } else { None };
         for done in 1..=batch {
             pool.install(|| state.step(&mesh, &collision));
+            if done + 1 == batch {
+                before = Some(pool.install(|| kernel::flow_sums(&mesh, &collision, &state, axis)));
+            }
             if done % observe_every == 0 && done < batch {
                 let progress = FlowProgress {
                     step: steps + done,
@@ -686,7 +697,12 @@ fn run(
             break;
         }
         steps += batch;
-        let (sum, speed2) = pool.install(|| kernel::flow_sums(&mesh, &collision, &state, axis));
+        let now = pool.install(|| kernel::flow_sums(&mesh, &collision, &state, axis));
+        last = Some(now);
+        let (sum, speed2) = match before {
+            Some((sum, speed2)) => (0.5 * (sum + now.0), speed2.max(now.1)),
+            None => now,
+        };
         max_speed2 = speed2;
         if !(sum.is_finite() && speed2.is_finite()) || speed2.sqrt() / CS2.sqrt() > MAX_MACH {
             return Err(Error::FlowUnstable {
@@ -711,8 +727,24 @@ fn run(
         }
     }
     let loop_seconds = loop_start.elapsed().as_secs_f64();
-    if let Some(layers) = &setup.window_layers {
-        k_last = buffers::window_permeability(&mesh, domain, &collision, &state, axis, layers, nu) * dx * dx;
+    // The buffered window's k and the velocity field, like the mean flow, are
+    // the means over two consecutive steps: the last one and one more.
+    let wants_fields = setup.window_layers.is_some() || options.keep_velocity;
+    let mut fields = Vec::new();
+    if wants_fields && status != FlowStatus::Interrupted {
+        for extra in 0..2 {
+            if extra == 1 {
+                pool.install(|| state.step(&mesh, &collision));
+            }
+            let window_k = setup.window_layers.as_ref().map(|layers| {
+                buffers::window_permeability(&mesh, domain, &collision, &state, axis, layers, nu) * dx * dx
+            });
+            let u = options.keep_velocity.then(|| kernel::velocities(&mesh, &collision, &state));
+            fields.push((window_k, u));
+        }
+    }
+    if let [(Some(k0), _), (Some(k1), _)] = fields.as_slice() {
+        k_last = 0.5 * (k0 + k1);
     }
     let superficial = previous / lattice_volume;
     result.status = status;
@@ -724,7 +756,12 @@ fn run(
     result.mach = max_speed2.sqrt() / CS2.sqrt();
     result.bytes = mesh_bytes(&mesh) + state.bytes();
     if options.keep_velocity {
-        let u = kernel::velocities(&mesh, &collision, &state);
+        let u: Vec<[Real; 3]> = match fields.as_slice() {
+            [(_, Some(u0)), (_, Some(u1))] => {
+                u0.iter().zip(u1).map(|(a, b)| [0, 1, 2].map(|c| 0.5 * (a[c] + b[c]))).collect()
+            }
+            _ => kernel::velocities(&mesh, &collision, &state),
+        };
         let mut velocity = vec![[0.0; 3]; total];
         let scale = if superficial == 0.0 { 1.0 } else { superficial };
         for (&cell, v) in mesh.cell.iter().zip(u) {
@@ -737,7 +774,10 @@ fn run(
 }
 
 fn mesh_bytes(mesh: &Mesh) -> usize {
-    mesh.pull.len() * 4 + mesh.cell.len() * 4 + mesh.links.len() * std::mem::size_of::<mesh::Link>()
+    mesh.pull.len() * 4
+        + mesh.cell.len() * 4
+        + mesh.links.len() * std::mem::size_of::<mesh::Link>()
+        + mesh.link_start.len() * 4
 }
 
 /// A first guess of `k` in lattice units, to size the body force.

@@ -362,3 +362,33 @@ fn a_buffer_must_be_positive() {
         .to_string();
     assert_eq!(err, "buffer 0 is invalid: must be greater than 0");
 }
+
+/// A coarse random pack where some fluid nodes have every link with a z
+/// component in a wall: their z momentum swings between two values forever
+/// (bounce-back reverses it, the force adds to it).
+fn pack_with_nodes_walled_along_z() -> Packing {
+    simulate(&Scene::new(3.0, 3.0, 6.0, 1.0), &Options::with_seed(1)).unwrap()
+}
+
+#[test]
+fn the_flow_is_measured_over_two_steps_so_a_swinging_node_does_not_bias_k() {
+    // Measured on one step, k changed by 20 % from the converged step S to
+    // S + 1 here (and was 9 % below the two-step mean): found by comparing
+    // with lbmpy on the same voxels (benches/flow_compare.py).
+    let pack = pack_with_nodes_walled_along_z();
+    for walls in [WallTreatment::Halfway, WallTreatment::Interpolated] {
+        let options = FlowOptions { resolution: 4.0, walls, ..FlowOptions::default() };
+        let at_s = permeability(&pack, &options).unwrap();
+        assert!(at_s.converged(), "{walls:?}: {:?}", at_s.status);
+        let next =
+            permeability(&pack, &FlowOptions { tolerance: 1e-300, max_steps: at_s.steps + 1, ..options.clone() }).unwrap();
+        let change = next.k_last / at_s.k.unwrap() - 1.0;
+        assert!(change.abs() < 1e-4, "{walls:?}: k(S + 1) / k(S) - 1 = {change:e}");
+        // The velocity field (in units of the superficial velocity behind k)
+        // is averaged the same way, so its mean over the lattice is 1.
+        let field = permeability(&pack, &FlowOptions { keep_velocity: true, ..options.clone() }).unwrap();
+        let v = field.velocity.as_ref().unwrap();
+        let mean = v.velocity.iter().map(|u| u[2]).sum::<f64>() / v.velocity.len() as f64;
+        assert!((mean - 1.0).abs() < 1e-4, "{walls:?}: mean of the field {mean}");
+    }
+}
