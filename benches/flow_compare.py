@@ -9,8 +9,9 @@ measured at the same moment on the same machine:
 2. lbmpy 2.0 (its own venv, installed by this script): D3Q19 TRT with the
    magic parameter 3/16, halfway bounce-back (``NoSlip``) on exactly the
    voxels proppack's halfway run uses, Guo forcing along the flow axis,
-   periodic boundaries, the same tau and convergence rule, generated C
-   kernels on the CPU (OpenMP target, ``--threads`` threads);
+   compressible (as proppack's kernel), periodic boundaries, the same tau
+   and convergence rule, the flow as the mean of two consecutive steps,
+   generated C kernels on the CPU (OpenMP target, ``--threads`` threads);
 3. PoreSpy 3.2 ``snow2`` network extraction + OpenPNM 3.6 ``StokesFlow``
    (its own venv) on the pore space of the same voxel images.
 
@@ -74,17 +75,78 @@ ACCURACY_GOAL = 0.01  # "time to 1 %"
 SPEED_GOAL = 10.0  # proppack's time to 1 % at least 10x shorter than lbmpy's
 
 
+# The same-voxel check (lbmpy against proppack's halfway walls): both runs converge to this
+# tolerance, and must then agree to SAME_VOXEL_LIMIT (measured: 2e-9 on the smoke random pack).
+CHECK_TOLERANCE = 1e-10
+SAME_VOXEL_LIMIT = 1e-7
+
+
+def halfway_twin(pack: Any, axis: int, resolution: float, threads: int, image: np.ndarray) -> Dict[str, Any]:
+    """proppack's halfway walls for the same-voxel check, converged to ``CHECK_TOLERANCE``.
+
+    Checks proppack's lattice against ``image`` (the voxels lbmpy gets) cell by cell: a solid node
+    is one whose velocity (``velocity=True``) is exactly zero. ``k_d2`` is the mean of ``k`` at the
+    converged step and one step later (a second run, which follows the same trajectory bit for bit,
+    stopped one step after it), as lbmpy's: a fluid node whose every link with a component along
+    the flow ends in a wall keeps an undamped period-2 oscillation of its flow component, whose
+    mean is zero.
+    ``reported_vs_mean`` is how far proppack's own ``k`` (a single step) lies from that mean.
+    """
+    import proppack
+
+    common = dict(axis="xyz"[axis], resolution=resolution, boundary="halfway", threads=threads)
+    last = proppack.permeability(pack, tolerance=CHECK_TOLERANCE, velocity=True, **common)
+    if not last.converged:
+        raise RuntimeError(f"proppack halfway at {resolution:g} nodes per d: {last.status} at {CHECK_TOLERANCE:g}")
+    lattice = np.all(np.asarray(last.velocity) == 0.0, axis=-1)
+    if lattice.shape != image.shape or bool((lattice != image).any()):
+        differ = int((lattice != image).sum()) if lattice.shape == image.shape else "all"
+        raise RuntimeError(f"node image {image.shape} and proppack's lattice {lattice.shape}: {differ} cells differ")
+    # A tolerance no sum meets: the run stops at the step cap, one step after `last`.
+    after = proppack.permeability(pack, tolerance=1e-300, max_steps=last.steps + 1, **common)
+    if after.steps != last.steps + 1:
+        raise RuntimeError(f"proppack's second halfway run stopped at step {after.steps}, not {last.steps + 1}")
+    d2 = (2.0 * float(np.max(pack.radii))) ** 2
+    mean = 0.5 * (last.k_last + after.k_last)
+    return {
+        "tolerance": CHECK_TOLERANCE,
+        "steps": last.steps,
+        "k_d2": mean / d2,
+        "reported_vs_mean": last.k_last / mean - 1.0,
+        "cells_compared": int(image.size),
+    }
+
+
 def same_voxel_checks(rows: Dict[str, List[Dict[str, Any]]], label: Any) -> List[str]:
-    """lbmpy against proppack's halfway walls on the same lattice: records ``vs_lbmpy`` on
-    each proppack row that has an lbmpy twin and returns one line per pair."""
+    """lbmpy against proppack's halfway walls on the same lattice, both converged to
+    ``CHECK_TOLERANCE``: records ``vs_lbmpy`` on each proppack row that has an lbmpy twin
+    and returns one line per pair."""
     lines = []
     for pp in rows["proppack halfway"]:
+        twin = pp.get("twin")
         for lb in rows["lbmpy"]:
-            if lb["nodes"] == pp["nodes"]:
-                diff = lb["k_d2"] / pp["k_d2"] - 1.0
+            if twin and lb["nodes"] == pp["nodes"] and "k_check_d2" in lb:
+                diff = lb["k_check_d2"] / twin["k_d2"] - 1.0
                 pp["vs_lbmpy"] = diff
-                lines.append(f"{label(pp['nodes'])}: lbmpy / proppack halfway - 1 = {diff:+.2e}")
+                lines.append(
+                    f"{label(pp['nodes'])}: lbmpy / proppack halfway - 1 = {diff:+.2e} (both the mean of two "
+                    f"consecutive steps, converged to {CHECK_TOLERANCE:g}; the lattices equal cell by cell); "
+                    f"proppack's reported k is {twin['reported_vs_mean']:+.2e} off that mean"
+                )
     return lines
+
+
+def attach_twins(
+    pack: Any, axis: int, rows: Dict[str, List[Dict[str, Any]]], jobs: List[Dict[str, Any]], images: Dict, threads: int
+) -> None:
+    """For each proppack halfway row with an lbmpy job on the same lattice: the converged
+    twin run (``halfway_twin``) on the row, and the check tolerance on the job."""
+    for pp in rows["proppack halfway"]:
+        for job in jobs:
+            if job["nodes"] == pp["nodes"]:
+                image = images[tuple(job["nodes"])]
+                pp["twin"] = halfway_twin(pack, axis, pp["requested_resolution"], threads, image)
+                job["check_tolerance"] = CHECK_TOLERANCE
 
 
 def zick_homsy_k() -> float:
@@ -303,7 +365,8 @@ def lbmpy_worker(spec_path: str) -> None:
             relaxation_rates=[omega, relaxation_rate_from_magic_number(omega, 3.0 / 16.0)],
             force_model=ForceModel.GUO,
             force=tuple(force),
-            compressible=False,
+            # proppack's kernel is compressible: u = (sum c f + F/2) / rho, rho in the equilibrium
+            compressible=True,
         )
         kernel_config = CreateKernelConfig(target=Target.CPU)
         kernel_config.cpu.openmp.enable = True  # threads: OMP_NUM_THREADS
@@ -319,43 +382,71 @@ def lbmpy_worker(spec_path: str) -> None:
         step.boundary_handling.set_boundary(NoSlip(), mask_callback=mask)
         setup = time.perf_counter() - t0
         fluid = ~solid
-        n_fluid = int(fluid.sum())
         nu = (tau - 0.5) / 3.0
+
+        def flow() -> float:
+            # The getter runs on the stored (post-collision) populations, whose momentum is
+            # rho u + F/2, and returns (that + F/2) / rho: the velocity is its value minus
+            # F / rho (the slit check shows this is exact).
+            u = step.velocity[:, :, :, axis].data
+            rho = step.density[:, :, :].data
+            return float((u - g / rho)[fluid].sum())
+
+        def two_step_flow() -> float:
+            # The mean of two consecutive steps: a fluid node whose every link with a component
+            # along the flow ends in a wall keeps an undamped period-2 oscillation of its flow
+            # component (bounce-back reverses it each step, the force adds F), whose mean is zero.
+            step.run(job["every"] - 1)
+            first = flow()
+            step.run(1)
+            return 0.5 * (first + flow())
+
+        # Converged at `tolerance` (the row, timed as proppack is) and, when asked, at the
+        # tighter `check_tolerance` of the same-voxel check, in the same run.
+        wanted = [key for key in ("tolerance", "check_tolerance") if job.get(key)]
+        calm = dict.fromkeys(wanted, 0)
+        found: Dict[str, Tuple[float, int, float]] = {}
         t1 = time.perf_counter()
-        previous, calm, steps, total = 0.0, 0, 0, 0.0
-        converged = False
-        while steps < job["max_steps"]:
-            step.run(job["every"])
+        previous, steps = 0.0, 0
+        last = (0.0, 0, 0.0)  # (summed flow, steps, loop seconds) of the last look
+        while steps < job["max_steps"] and len(found) < len(wanted):
+            total = two_step_flow()
             steps += job["every"]
-            u = np.asarray(step.velocity[:, :, :, axis].data)
-            # The macroscopic getter runs on the stored (post-collision) populations, whose
-            # momentum is rho u + F/2, and adds F/2 again: the velocity is its value minus F
-            # (the slit check shows this is exact).
-            total = float(u[fluid].sum()) - g * n_fluid
+            last = (total, steps, time.perf_counter() - t1)
             if not math.isfinite(total):
                 break
             residual = 1.0 if total == 0.0 else abs((total - previous) / total)
             previous = total
-            calm = calm + 1 if residual < job["tolerance"] else 0
-            if calm >= job["calm"]:
-                converged = True
-                break
-        loop = time.perf_counter() - t1
+            for key in wanted:
+                if key not in found:
+                    calm[key] = calm[key] + 1 if residual < job[key] else 0
+                    if calm[key] >= job["calm"]:
+                        found[key] = last
+        total, steps, loop = found.get("tolerance", last)
         k = nu * total / job["volume"] / g
+        check = {}
+        if "check_tolerance" in wanted:
+            check_total, check_steps, _ = found.get("check_tolerance", last)
+            check = {
+                "k_check_lattice": nu * check_total / job["volume"] / g,
+                "converged_check": "check_tolerance" in found,
+                "steps_check": check_steps,
+            }
         out.append(
             {
                 "name": job["name"],
                 "k_lattice": k,
-                "converged": converged,
+                "converged": "tolerance" in found,
                 "steps": steps,
                 "setup_s": setup,
                 "loop_s": loop,
                 "wall_s": setup + loop,
                 "cells": int(solid.size),
-                "fluid_cells": n_fluid,
+                "fluid_cells": int(fluid.sum()),
                 "mlups_all_cells": solid.size * steps / max(loop, 1e-9) / 1e6,
                 "lbmpy": lbmpy.__version__,
                 "pystencils": pystencils.__version__,
+                **check,
             }
         )
         print(f"  lbmpy {job['name']}: k {k:.6e} (lattice), {steps} steps, {setup:.1f} + {loop:.1f} s", flush=True)
@@ -404,6 +495,26 @@ def lbmpy_job(name: str, solid: np.ndarray, kinds: List[str], axis: int, volume:
         "max_steps": MAX_STEPS,
         "volume": volume,
     }
+
+
+def lbmpy_row(job: Dict[str, Any], res: Dict[str, Any], threads: int) -> Dict[str, Any]:
+    """The report row of one lbmpy run (k/d^2 from the lattice k and the nodes per d)."""
+    row = {
+        "tool": "lbmpy",
+        "boundary": "halfway (NoSlip)",
+        "requested_resolution": job["requested_resolution"],
+        "resolution": job["resolution"],
+        "nodes": job["nodes"],
+        "k_d2": res["k_lattice"] / job["resolution"] ** 2,
+        **{k: res[k] for k in ("converged", "steps", "setup_s", "loop_s", "wall_s", "mlups_all_cells")},
+        "threads": threads,
+    }
+    if "k_check_lattice" in res:
+        if not res["converged_check"]:
+            raise RuntimeError(f"lbmpy {job['name']}: not converged to {CHECK_TOLERANCE:g} ({res['steps_check']} steps)")
+        row["k_check_d2"] = res["k_check_lattice"] / job["resolution"] ** 2
+        row["steps_check"] = res["steps_check"]
+    return row
 
 
 # ---------------------------------------------------------------------------
@@ -543,9 +654,11 @@ def case_sc(args: argparse.Namespace, tools: Dict[str, Optional[Path]], workdir:
     # lbmpy on proppack's nodes at each resolution.
     kinds = axis_kinds(cell, 2)
     jobs = []
+    images = {}
     for r in args.sc_res_lbmpy:
         n, dx, d_nodes = sc_grid(r)
         solid = node_image(cell, 2, (n, n, n), dx, cell_window(cell))
+        images[(n, n, n)] = solid
         for run in rows["proppack halfway"] + rows["proppack interpolated"]:
             if run["nodes"] == [n, n, n] and run["fluid_nodes"] != int((~solid).sum()):
                 raise RuntimeError(f"node image at {n}^3: {(~solid).sum()} fluid nodes, proppack {run['fluid_nodes']}")
@@ -553,19 +666,9 @@ def case_sc(args: argparse.Namespace, tools: Dict[str, Optional[Path]], workdir:
         job.update({"resolution": d_nodes, "requested_resolution": r, "nodes": [n, n, n]})
         jobs.append(job)
     if tools.get("lbmpy") and jobs:
+        attach_twins(cell, 2, rows, jobs, images, args.threads)
         for job, res in zip(jobs, run_worker(tools["lbmpy"], "--lbmpy-worker", jobs, workdir, "lbmpy-sc", args.threads)):
-            rows["lbmpy"].append(
-                {
-                    "tool": "lbmpy",
-                    "boundary": "halfway (NoSlip)",
-                    "requested_resolution": job["requested_resolution"],
-                    "resolution": job["resolution"],
-                    "nodes": job["nodes"],
-                    "k_d2": res["k_lattice"] / job["resolution"] ** 2,
-                    **{k: res[k] for k in ("converged", "steps", "setup_s", "loop_s", "wall_s", "mlups_all_cells")},
-                    "threads": args.threads,
-                }
-            )
+            rows["lbmpy"].append(lbmpy_row(job, res, args.threads))
     # PoreSpy + OpenPNM on 3 x 3 x 3 cells of the same voxels, shifted by half a cell so that the
     # image holds whole pore bodies (the spheres sit on the cell corners); flow along z.
     if tools.get("pnm"):
@@ -642,21 +745,11 @@ def case_random(args: argparse.Namespace, tools: Dict[str, Optional[Path]], work
         for r in args.rnd_res_lbmpy:
             solid, nodes, dx, volume = images[r]
             job = lbmpy_job(f"random-{r:g}", solid, kinds, axis, volume, r, workdir)
-            job.update({"resolution": r, "nodes": nodes})
+            job.update({"resolution": r, "requested_resolution": r, "nodes": nodes})
             jobs.append(job)
+        attach_twins(pack, axis, rows, jobs, {tuple(v[1]): v[0] for v in images.values()}, args.threads)
         for job, res in zip(jobs, run_worker(tools["lbmpy"], "--lbmpy-worker", jobs, workdir, "lbmpy-rnd", args.threads)):
-            rows["lbmpy"].append(
-                {
-                    "tool": "lbmpy",
-                    "boundary": "halfway (NoSlip)",
-                    "requested_resolution": job["resolution"],
-                    "resolution": job["resolution"],
-                    "nodes": job["nodes"],
-                    "k_d2": res["k_lattice"] / job["resolution"] ** 2,
-                    **{k: res[k] for k in ("converged", "steps", "setup_s", "loop_s", "wall_s", "mlups_all_cells")},
-                    "threads": args.threads,
-                }
-            )
+            rows["lbmpy"].append(lbmpy_row(job, res, args.threads))
     if tools.get("pnm"):
         pjobs = []
         for r in args.rnd_res_pnm:
@@ -824,17 +917,25 @@ def write_report(results: Dict[str, Any], out: Path, rewrite_json: bool = True) 
         "k = nu <u> / g with <u> the superficial velocity.",
         "- The voxels: proppack's own lattice nodes (a node is solid when its centre is strictly inside a "
         "sphere), rebuilt in this script from the spheres with the solver's rules and checked against the "
-        "solver's fluid-node count and window. lbmpy gets them as a fully periodic domain of NoSlip cells; a "
-        "walled axis gets one solid layer after its last node, whose periodic wrap puts a halfway wall at "
-        "both faces, as proppack's halfway walls.",
+        "solver's fluid-node count and window, and, where a same-voxel check runs, cell by cell against "
+        "proppack's lattice (its solid nodes: those of zero velocity in `velocity=True`). lbmpy gets them as "
+        "a fully periodic domain of NoSlip cells; a walled axis gets one solid layer after its last node, "
+        "whose periodic wrap puts a halfway wall at both faces, as proppack's halfway walls.",
         "- lbmpy: `LBMConfig(stencil=D3Q19, method=TRT, relaxation_rates=[1/tau, "
-        "relaxation_rate_from_magic_number(1/tau, 3/16)], force_model=GUO, compressible=False)`, "
-        "`LatticeBoltzmannStep(periodicity=(True, True, True))` with the CPU target and OpenMP enabled, "
-        "`NoSlip()` on the solid cells. Its macroscopic getter runs on the stored post-collision "
-        "populations (momentum rho u + F/2) and adds F/2, so the script subtracts F from its velocity; the "
-        "empty slit (8 nodes, halfway walls) then gives the exact node-averaged k = H^2/12 + 1/24 "
-        "(the check below). Time: `wall` = code generation, compilation and boundary set-up + time loop "
-        "(the flow is measured every 50 steps, the getter included).",
+        "relaxation_rate_from_magic_number(1/tau, 3/16)], force_model=GUO, compressible=True)` (proppack's "
+        "kernel is compressible), `LatticeBoltzmannStep(periodicity=(True, True, True))` with the CPU target "
+        "and OpenMP enabled, `NoSlip()` on the solid cells. Its macroscopic getter runs on the stored "
+        "post-collision populations (momentum rho u + F/2) and returns (that + F/2) / rho, so the script "
+        "subtracts F / rho from its velocity; the empty slit (8 nodes, halfway walls) then gives the exact "
+        "node-averaged k = H^2/12 + 1/24 (the check below). lbmpy's flow is the mean of two consecutive "
+        "steps (49 and 50 of every 50): a fluid node whose every link with a component along the flow ends "
+        "in a wall keeps an undamped period-2 oscillation of its flow component (bounce-back reverses it, "
+        "the force adds F each step) whose mean is zero, and a single step counts it (BENCHMARKS.md, "
+        "\"Side by side\"). Time: `wall` = code generation, compilation and boundary set-up + time loop up to "
+        "convergence at 1e-6 (the flow is measured every 50 steps, the getters included).",
+        f"- Same-voxel check: lbmpy and proppack's halfway walls on the same lattice, both converged to "
+        f"{CHECK_TOLERANCE:g} (lbmpy goes on past its timed row in the same run), proppack's k as the mean of the "
+        f"converged step and the next (a second run stopped one step later), must agree to {SAME_VOXEL_LIMIT:g}.",
         "- PoreSpy + OpenPNM: `snow2(pore_image, voxel_size=h)` (default boundary_width, boundary pores on "
         "every face), `network_from_porespy`, pore and throat diameters = the inscribed diameters, the "
         "`spheres_and_cylinders` geometry for the conduit lengths and hydraulic size factors (boundary pores "
@@ -954,10 +1055,12 @@ def main(argv: Optional[List[str]] = None) -> int:
         results["cases"].append(case)
         results["meta"]["load_end"] = load_average()
         write_report(results, out)  # after each case, so that a long run keeps what it measured
-        if name == "sc":
-            for c in case["checks"]:
-                if abs(float(c.rsplit("=", 1)[1])) > 1e-4:
-                    raise RuntimeError(f"lbmpy and proppack's halfway walls disagree on the same voxels: {c}")
+        for pp in case["rows"]["proppack halfway"]:
+            if abs(pp.get("vs_lbmpy", 0.0)) > SAME_VOXEL_LIMIT:
+                raise RuntimeError(
+                    f"lbmpy and proppack's halfway walls disagree on the same voxels ({name}, {pp['nodes']} nodes): "
+                    f"{pp['vs_lbmpy']:+.2e}, limit {SAME_VOXEL_LIMIT:g}"
+                )
     print()
     print(write_report(results, out))
     print(f"\nwrote {out / 'flow_compare.md'} and {out / 'flow_compare.json'}")
