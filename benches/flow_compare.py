@@ -64,9 +64,10 @@ SC_DRAG_K = 7.442
 RANDOM_PACK = dict(width=6.0, height=6.0, length=10.0, diameter=1.0, seed=1)
 RANDOM_AXIS = 2  # z, the deposition axis: the window is mirrored
 
-# The solver settings every LBM run shares (proppack's defaults).
+# The solver settings every LBM run shares: proppack's defaults (main() reads tau, tolerance and
+# max_steps from proppack.FLOW_DEFAULTS, so that lbmpy converges by proppack's own rule).
 TAU = 1.0
-TOLERANCE = 1e-6
+TOLERANCE = 1e-5
 CHECK_EVERY = 50  # steps between two measurements of the mean flow
 CALM_CHECKS = 3  # converged after this many measurements in a row below the tolerance
 MAX_STEPS = 200_000
@@ -470,7 +471,7 @@ def slit_job(workdir: Path, gap: int = 8) -> Dict[str, Any]:
         "axis": 2,
         "force": g,
         "tau": TAU,
-        "tolerance": TOLERANCE * 1e-3,
+        "tolerance": CHECK_TOLERANCE,
         "every": CHECK_EVERY,
         "calm": CALM_CHECKS,
         "max_steps": 20_000,
@@ -814,6 +815,7 @@ def _fmt(x: Any, spec: str) -> str:
 
 def write_report(results: Dict[str, Any], out: Path, rewrite_json: bool = True) -> str:
     meta = results["meta"]
+    tolerance = meta.get("tolerance", 1e-6)  # runs saved before it was recorded used 1e-6
     md = [f"# Flow benchmark: proppack, lbmpy, PoreSpy snow2 + OpenPNM{' (smoke mode)' if meta['smoke'] else ''}", ""]
     md += [
         f"- date: {meta['date']}",
@@ -913,7 +915,8 @@ def write_report(results: Dict[str, Any], out: Path, rewrite_json: bool = True) 
         "",
         "- Every LBM run: D3Q19, TRT with Lambda = 3/16, tau = 1, Guo forcing along the flow axis sized from "
         "Kozeny-Carman for a superficial velocity of about 1e-5 (lattice units), fp64; converged when the "
-        "relative change of the summed flow over 50 steps is below 1e-6 three times in a row; "
+        f"relative change of the summed flow over 50 steps is below {tolerance:g} three times in a row "
+        "(proppack's default); "
         "k = nu <u> / g with <u> the superficial velocity.",
         "- The voxels: proppack's own lattice nodes (a node is solid when its centre is strictly inside a "
         "sphere), rebuilt in this script from the spheres with the solver's rules and checked against the "
@@ -932,7 +935,7 @@ def write_report(results: Dict[str, Any], out: Path, rewrite_json: bool = True) 
         "in a wall keeps an undamped period-2 oscillation of its flow component (bounce-back reverses it, "
         "the force adds F each step) whose mean is zero, and a single step counts it (BENCHMARKS.md, "
         "\"Side by side\"). Time: `wall` = code generation, compilation and boundary set-up + time loop up to "
-        "convergence at 1e-6 (the flow is measured every 50 steps, the getters included).",
+        f"convergence at {tolerance:g} (the flow is measured every 50 steps, the getters included).",
         f"- Same-voxel check: lbmpy and proppack's halfway walls on the same lattice, both converged to "
         f"{CHECK_TOLERANCE:g} (lbmpy goes on past its timed row in the same run), proppack's k as the mean of the "
         f"converged step and the next (a second run stopped one step later), must agree to {SAME_VOXEL_LIMIT:g}.",
@@ -1008,6 +1011,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     except ImportError:
         print("proppack is not importable: run this with a Python that has it (pip install .)", file=sys.stderr)
         return 2
+    global TAU, TOLERANCE, MAX_STEPS
+    TAU, TOLERANCE, MAX_STEPS = (proppack.FLOW_DEFAULTS[key] for key in ("tau", "tolerance", "max_steps"))
     if args.smoke:
         args.sc_res_proppack, args.sc_res_halfway, args.sc_res_lbmpy, args.sc_res_pnm = [8], [8], [8], [8]
         args.rnd_res_proppack, args.rnd_res_halfway, args.rnd_res_lbmpy, args.rnd_res_pnm = [4], [4], [4], [6]
@@ -1049,6 +1054,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         "versions": versions,
         "command": " ".join(["python", "benches/flow_compare.py"] + (argv if argv is not None else sys.argv[1:])),
         "smoke": args.smoke,
+        "tolerance": TOLERANCE,
     }
     for name in args.case or ["sc", "random"]:
         case = (case_sc if name == "sc" else case_random)(args, tools, workdir)
