@@ -763,7 +763,10 @@ fn run(
             _ => kernel::velocities(&mesh, &collision, &state),
         };
         let mut velocity = vec![[0.0; 3]; total];
-        let scale = if superficial == 0.0 { 1.0 } else { superficial };
+        // In units of the field's own superficial velocity (its two steps
+        // are one later than those of the mean flow behind k).
+        let own = u.iter().map(|v| v[axis]).sum::<Real>() / lattice_volume;
+        let scale = if own == 0.0 { 1.0 } else { own };
         for (&cell, v) in mesh.cell.iter().zip(u) {
             velocity[cell as usize] = v.map(|c| c / scale);
         }

@@ -381,7 +381,8 @@ fn the_flow_is_measured_over_two_steps_so_a_swinging_node_does_not_bias_k() {
         let at_s = permeability(&pack, &options).unwrap();
         assert!(at_s.converged(), "{walls:?}: {:?}", at_s.status);
         let next =
-            permeability(&pack, &FlowOptions { tolerance: 1e-300, max_steps: at_s.steps + 1, ..options.clone() }).unwrap();
+            permeability(&pack, &FlowOptions { tolerance: 1e-300, max_steps: at_s.steps + 1, ..options.clone() })
+                .unwrap();
         let change = next.k_last / at_s.k.unwrap() - 1.0;
         assert!(change.abs() < 1e-4, "{walls:?}: k(S + 1) / k(S) - 1 = {change:e}");
         // The velocity field (in units of the superficial velocity behind k)
