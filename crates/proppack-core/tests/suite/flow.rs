@@ -385,8 +385,8 @@ fn the_flow_is_measured_over_two_steps_so_a_swinging_node_does_not_bias_k() {
                 .unwrap();
         let change = next.k_last / at_s.k.unwrap() - 1.0;
         assert!(change.abs() < 1e-4, "{walls:?}: k(S + 1) / k(S) - 1 = {change:e}");
-        // The velocity field (in units of the superficial velocity behind k)
-        // is averaged the same way, so its mean over the lattice is 1.
+        // The velocity field is averaged over two steps too: its own mean
+        // then agrees with the flow behind k (it is given in units of it).
         let field = permeability(&pack, &FlowOptions { keep_velocity: true, ..options.clone() }).unwrap();
         let v = field.velocity.as_ref().unwrap();
         let mean = v.velocity.iter().map(|u| u[2]).sum::<f64>() / v.velocity.len() as f64;
