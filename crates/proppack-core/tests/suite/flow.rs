@@ -385,11 +385,14 @@ fn the_flow_is_measured_over_two_steps_so_a_swinging_node_does_not_bias_k() {
                 .unwrap();
         let change = next.k_last / at_s.k.unwrap() - 1.0;
         assert!(change.abs() < 1e-4, "{walls:?}: k(S + 1) / k(S) - 1 = {change:e}");
-        // The velocity field is averaged over two steps too: its own mean
-        // then agrees with the flow behind k (it is given in units of it).
-        let field = permeability(&pack, &FlowOptions { keep_velocity: true, ..options.clone() }).unwrap();
-        let v = field.velocity.as_ref().unwrap();
-        let mean = v.velocity.iter().map(|u| u[2]).sum::<f64>() / v.velocity.len() as f64;
-        assert!((mean - 1.0).abs() < 1e-4, "{walls:?}: mean of the field {mean}");
+        // The velocity field is averaged over two steps too: one step later
+        // it is the same field, while one step alone flips the swinging nodes.
+        let fields = [at_s.steps, at_s.steps + 1].map(|max_steps| {
+            let run = FlowOptions { keep_velocity: true, tolerance: 1e-300, max_steps, ..options.clone() };
+            permeability(&pack, &run).unwrap().velocity.unwrap().velocity
+        });
+        let largest = fields[0].iter().map(|u| u[2].abs()).fold(0.0, f64::max);
+        let moved = fields[0].iter().zip(&fields[1]).map(|(a, b)| (a[2] - b[2]).abs()).fold(0.0, f64::max);
+        assert!(moved < 1e-3 * largest, "{walls:?}: the field moved by {moved} of {largest} in one step");
     }
 }
