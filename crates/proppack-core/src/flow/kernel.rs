@@ -70,10 +70,15 @@ type Tile = [[Real; TILE]; Q];
 /// Per-run constants of the collision, derived once from [`Collision`].
 #[derive(Debug, Clone, Copy)]
 struct Rates {
+    /// `w+ = 1 / tau`: rate of the symmetric moments.
     wp: Real,
+    /// `w-`: rate of the antisymmetric moments (from the magic parameter).
     wm: Real,
+    /// `g+ = 1 - w+ / 2`: weight of the symmetric force term.
     gp: Real,
+    /// `F / 2`, added to the momentum for the equilibrium velocity.
     half_force: [Real; 3],
+    /// The body force `F`.
     force: [Real; 3],
     /// `(1 - w+) / 2`: weight of `h_i + h_o` in the new symmetric part.
     keep_plus: Real,
