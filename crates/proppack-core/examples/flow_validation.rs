@@ -313,6 +313,17 @@ fn speed() {
             );
         }
     }
+    // A random pack's pore space at the coarse end: many cut links per node.
+    println!("\n### Speed on the default scene (6 nodes per d, one thread, 100 steps)\n");
+    println!("| walls | fluid nodes | MLUPS |");
+    println!("| --- | --- | --- |");
+    let scene = simulate(&Scene::default(), &Options::with_seed(1)).expect("pack");
+    for walls in TREATMENTS {
+        let options =
+            FlowOptions { resolution: 6.0, walls, max_steps: 100, threads: Some(1), ..FlowOptions::default() };
+        let r = permeability(&scene, &options).expect("run");
+        println!("| {} | {} | {:.1} |", walls.name(), r.fluid_nodes, r.mlups);
+    }
 }
 
 /// The default scene at the given resolutions, on one thread, with its error
