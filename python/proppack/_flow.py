@@ -52,6 +52,10 @@ class FlowResult:
     spacing: float
     nodes: Tuple[int, int, int]
     fluid_nodes: int
+    """Fluid nodes simulated: the pore space that carries flow along the axis."""
+    closed_nodes: int
+    """Fluid nodes left out: closed pockets and pore space not connected across the window
+    along the axis, at rest in the steady state (counted in ``node_porosity``)."""
     boundary: str
     sample: Optional[str]
     """How the window along the flow was made periodic: ``"mirror"`` or

@@ -235,11 +235,16 @@ fn print_text(out: &mut impl Write, r: &FlowResult) -> std::io::Result<()> {
     writeln!(out, "window porosity: {:.4} (lattice {:.4})", r.porosity, r.node_porosity)?;
     writeln!(
         out,
-        "lattice: {} x {} x {} nodes ({} fluid), {:.3} nodes per diameter, {} walls, tau {}{}",
+        "lattice: {} x {} x {} nodes ({} fluid{}), {:.3} nodes per diameter, {} walls, tau {}{}",
         r.nodes[0],
         r.nodes[1],
         r.nodes[2],
         r.fluid_nodes,
+        if r.closed_nodes > 0 {
+            format!(", {} more in closed pockets, left out", r.closed_nodes)
+        } else {
+            String::new()
+        },
         r.resolution,
         r.walls.name(),
         r.tau,

@@ -94,6 +94,7 @@ fn to_dict(py: Python<'_>, result: FlowResult) -> PyResult<Bound<'_, PyDict>> {
     out.set_item("spacing", result.spacing)?;
     out.set_item("nodes", result.nodes.to_vec())?;
     out.set_item("fluid_nodes", result.fluid_nodes)?;
+    out.set_item("closed_nodes", result.closed_nodes)?;
     out.set_item("boundary", result.walls.name())?;
     out.set_item("sample", result.sample.map(Sample::name))?;
     out.set_item("window", result.window.map(|w| (w[0], w[1])).to_vec())?;

@@ -311,11 +311,10 @@ impl Populations {
     /// of density, which drives no flow), so the total mass stays within one
     /// step's leak of the initial one. The leak is summed per block in block
     /// order: bitwise the same for any number of threads. The refill is one
-    /// for the whole mesh: where the pore space falls into regions with no
-    /// link between them (closed pockets beside the flowing space), each
-    /// region's own mass is not held, only their sum; pockets carry no flow,
-    /// and the flowing region's drift is then the pockets' share of the
-    /// leak instead of all of it.
+    /// for the whole mesh, which holds only pore space that carries flow
+    /// (closed pockets are left out when meshing, with their own leaks);
+    /// where two such regions have no link between them, only the sum of
+    /// their masses is held.
     pub(crate) fn step(&mut self, mesh: &Mesh, k: &Collision) {
         let rates = Rates::new(k);
         let saved = &self.saved;
@@ -556,7 +555,7 @@ mod tests {
             extent: [1.0; 3],
             spheres: vec![Sphere::new(point(0.5, 0.5, 0.5), radius)],
         };
-        mesh(&domain, WallTreatment::Interpolated)
+        mesh(&domain, WallTreatment::Interpolated, 2)
     }
 
     #[test]

@@ -107,6 +107,9 @@ pub(crate) struct Link {
 pub(crate) struct Mesh {
     /// Number of fluid nodes.
     pub fluid: usize,
+    /// Fluid nodes left out: their pore space does not wrap around the flow
+    /// axis, so its fluid is at rest in the steady state.
+    pub closed: usize,
     /// Dense index `i + n0 (j + n1 k)` of each fluid node.
     pub cell: Vec<u32>,
     /// For each fluid node, the 18 slots of its in-place (AA) streaming
@@ -175,7 +178,9 @@ struct SphereGrid {
 impl SphereGrid {
     fn new(domain: &Domain, reach: Real) -> SphereGrid {
         let r_max = domain.spheres.iter().map(|s| s.r).fold(0.0, Real::max);
-        let cell = (2.0 * (r_max + reach)).max(4.0 * domain.dx);
+        // Cells of a radius: about six spheres to try per link in a dense
+        // pack (cells of a diameter and more listed about twenty).
+        let cell = r_max.max(2.0 * reach);
         let dims = domain.extent.map(|e| ((e / cell).ceil() as usize).max(1));
         let range = |s: &Sphere, axis: usize| {
             let (from, to) = s.span(axis);
@@ -288,13 +293,102 @@ fn central_weight(q: Real, behind_is_fluid: bool) -> Option<Real> {
     (behind_is_fluid && q >= MIN_CENTRAL_Q && kappa != 0.0).then_some(kappa)
 }
 
-/// Meshes the domain: fluid nodes, pull table and wall links.
+impl Domain {
+    /// The node at integer offset `d` from node `at`, wrapped along periodic
+    /// axes, as a dense index, with the number of times it wrapped around
+    /// `axis` (-1, 0 or 1); `None` outside the box.
+    #[inline]
+    fn neighbour(&self, at: [usize; 3], d: [i32; 3], axis: usize) -> Option<(usize, i32)> {
+        let mut out = [0usize; 3];
+        let mut wrapped = 0;
+        for a in 0..3 {
+            let n = self.n[a] as i64;
+            let mut x = at[a] as i64 + i64::from(d[a]);
+            // Links are one node long: at most one period away.
+            let turn = i32::from(x >= n) - i32::from(x < 0);
+            if turn != 0 {
+                if !self.periodic[a] {
+                    return None;
+                }
+                x -= i64::from(turn) * n;
+            }
+            if a == axis {
+                wrapped = turn;
+            }
+            out[a] = x as usize;
+        }
+        Some((out[0] + self.n[0] * (out[1] + self.n[1] * out[2]), wrapped))
+    }
+
+    /// The node `(i, j, k)` of a dense index.
+    #[inline]
+    fn node_at(&self, dense: usize) -> [usize; 3] {
+        let [n0, n1, _] = self.n;
+        [dense % n0, (dense / n0) % n1, dense / (n0 * n1)]
+    }
+}
+
+/// Marks as solid the fluid nodes of every connected pore space that does
+/// not wrap around the periodic flow `axis` (closed pockets, and pore
+/// spaces that wrap only across the flow); returns how many.
+///
+/// In the steady state such fluid is at rest: the body force is the
+/// gradient of a potential that is single-valued on a pore space that does
+/// not wrap around the flow, and a pressure balances it. So leaving those
+/// nodes out changes no flux, and it keeps their mass apart from the mass
+/// refill of the flowing space ([`super::kernel`]). A flood fill over the
+/// D3Q19 links that counts how often a path wraps around: a pore space that
+/// meets itself with another count carries flow.
+fn close_stagnant(domain: &Domain, solid: &mut [bool], axis: usize) -> usize {
+    const UNSEEN: i32 = i32::MIN;
+    let mut wraps = vec![UNSEEN; solid.len()];
+    let mut members = Vec::new();
+    let mut stack = Vec::new();
+    let mut closed = 0;
+    for seed in 0..solid.len() {
+        if solid[seed] || wraps[seed] != UNSEEN {
+            continue;
+        }
+        wraps[seed] = 0;
+        stack.push(seed);
+        members.clear();
+        let mut flows = false;
+        while let Some(node) = stack.pop() {
+            members.push(node);
+            let at = domain.node_at(node);
+            for c in &C[1..] {
+                let Some((next, wrapped)) = domain.neighbour(at, *c, axis) else { continue };
+                if solid[next] {
+                    continue;
+                }
+                let count = wraps[node] + wrapped;
+                if wraps[next] == UNSEEN {
+                    wraps[next] = count;
+                    stack.push(next);
+                } else if wraps[next] != count {
+                    flows = true;
+                }
+            }
+        }
+        if !flows {
+            closed += members.len();
+            for &node in &members {
+                solid[node] = true;
+            }
+        }
+    }
+    closed
+}
+
+/// Meshes the domain for flow along `axis`: fluid nodes, pull table and
+/// wall links. Pore spaces that carry no flow along the axis are left out
+/// ([`Mesh::closed`]).
 ///
 /// Node ids follow the dense order (x fastest), so that the pull sources of
 /// one direction move through memory together.
-pub(crate) fn mesh(domain: &Domain, walls: WallTreatment) -> Mesh {
-    let [n0, n1, _] = domain.n;
-    let solid = solid_nodes(domain);
+pub(crate) fn mesh(domain: &Domain, walls: WallTreatment, axis: usize) -> Mesh {
+    let mut solid = solid_nodes(domain);
+    let closed = close_stagnant(domain, &mut solid, axis);
     let mut id = vec![u32::MAX; solid.len()];
     let mut cell = Vec::new();
     for (dense, &s) in solid.iter().enumerate() {
@@ -306,29 +400,13 @@ pub(crate) fn mesh(domain: &Domain, walls: WallTreatment) -> Mesh {
     let fluid = cell.len();
     let grid = SphereGrid::new(domain, 2.0 * domain.dx);
     let dx = domain.dx;
-    // The node at integer offset `d` from `(i, j, k)`, wrapped along periodic
-    // axes; `None` outside the box.
-    let neighbour = |at: [usize; 3], d: [i32; 3]| -> Option<usize> {
-        let mut out = [0usize; 3];
-        for axis in 0..3 {
-            let n = domain.n[axis] as i64;
-            let mut x = at[axis] as i64 + i64::from(d[axis]);
-            if domain.periodic[axis] {
-                x = x.rem_euclid(n);
-            } else if !(0..n).contains(&x) {
-                return None;
-            }
-            out[axis] = x as usize;
-        }
-        Some(out[0] + n0 * (out[1] + n1 * out[2]))
-    };
+    let neighbour = |at: [usize; 3], d: [i32; 3]| domain.neighbour(at, d, axis).map(|(dense, _)| dense);
     let fluid_id = |dense: Option<usize>| dense.map(|d| id[d]).filter(|&i| i != u32::MAX);
     let mut pull = vec![0u32; 18 * fluid];
     let mut links = Vec::new();
     let mut wall_links = 0;
     for (node, &dense) in cell.iter().enumerate() {
-        let dense = dense as usize;
-        let at = [dense % n0, (dense / n0) % n1, dense / (n0 * n1)];
+        let at = domain.node_at(dense as usize);
         for j in 1..Q {
             let from = C[j].map(|c| -c);
             if let Some(source) = fluid_id(neighbour(at, from)) {
@@ -358,5 +436,65 @@ pub(crate) fn mesh(domain: &Domain, walls: WallTreatment) -> Mesh {
     for t in 0..tiles {
         link_start[t + 1] += link_start[t];
     }
-    Mesh { fluid, cell, pull, wall_links, links, link_start }
+    Mesh { fluid, closed, cell, pull, wall_links, links, link_start }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Spheres of radius 0.75 at the centres of unit cells, periodic along y
+    /// and z: the pore space left between a sphere and its images is a set
+    /// of closed pockets around the cells' corners (0.866 from a centre,
+    /// while the edges' midpoints are 0.707 from one).
+    fn spheres_over_cells(length_x: Real) -> Domain {
+        let n = 12;
+        let mut spheres = Vec::new();
+        for dy in [-1.0, 0.0, 1.0] {
+            for dz in [-1.0, 0.0, 1.0] {
+                spheres.push(Sphere::new(point(0.5, 0.5 + dy, 0.5 + dz), 0.75));
+            }
+        }
+        Domain {
+            n: [(length_x * n as Real).round() as usize, n, n],
+            dx: 1.0 / n as Real,
+            periodic: [false, true, true],
+            extent: [length_x, 1.0, 1.0],
+            spheres,
+        }
+    }
+
+    #[test]
+    fn closed_pockets_are_left_out_and_the_flowing_space_kept() {
+        // Walls at x = 0 and 2: the corner pockets on the face x = 0 (which
+        // reach x = 0.25) are closed, and the open slit 1.25 < x < 2, with
+        // the pockets that open into it, carries the flow along z.
+        let domain = spheres_over_cells(2.0);
+        let solid = solid_nodes(&domain);
+        let fluid = solid.iter().filter(|s| !**s).count();
+        let near_face = solid
+            .iter()
+            .enumerate()
+            .filter(|&(dense, s)| !*s && (domain.node_at(dense)[0] as Real + 0.5) * domain.dx < 0.25)
+            .count();
+        assert!(near_face > 0, "the geometry has pockets on the face x = 0");
+        let m = mesh(&domain, WallTreatment::Interpolated, 2);
+        assert_eq!(m.closed, near_face);
+        assert_eq!(m.fluid + m.closed, fluid);
+        assert!(m.cell.iter().all(|&dense| (domain.node_at(dense as usize)[0] as Real + 0.5) * domain.dx > 0.25));
+        // Along y the same slit flows, and along x (walled) nothing does.
+        assert_eq!(mesh(&domain, WallTreatment::Halfway, 1).closed, near_face);
+        let across = mesh(&domain, WallTreatment::Halfway, 0);
+        assert_eq!((across.fluid, across.closed), (0, fluid));
+    }
+
+    #[test]
+    fn a_pore_space_of_closed_pockets_only_meshes_to_no_fluid() {
+        // One cell long, walls on both x faces: pockets at every corner.
+        let domain = spheres_over_cells(1.0);
+        let fluid = solid_nodes(&domain).iter().filter(|s| !**s).count();
+        assert!(fluid > 0);
+        let m = mesh(&domain, WallTreatment::Interpolated, 2);
+        assert_eq!((m.fluid, m.closed, m.links.len(), m.pull.len()), (0, fluid, 0, 0));
+    }
 }

@@ -66,9 +66,9 @@ use crate::math::Real;
 use crate::pack::Packing;
 use crate::units::LengthUnit;
 
-use d3q19::{C, CS2, Q};
+use d3q19::{CS2, Q};
 use kernel::Collision;
-use mesh::{BLOCK, Mesh};
+use mesh::Mesh;
 
 /// How walls (sphere surfaces and planes) enter the lattice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -373,8 +373,13 @@ pub struct FlowResult {
     pub spacing: Real,
     /// Nodes along each axis of the lattice box.
     pub nodes: [usize; 3],
-    /// Fluid nodes.
+    /// Fluid nodes simulated: those of the pore space that carries flow
+    /// along the axis.
     pub fluid_nodes: usize,
+    /// Fluid nodes left out of the run: closed pockets and other pore space
+    /// that does not connect across the window along the axis, whose fluid
+    /// is at rest in the steady state (counted in `node_porosity`).
+    pub closed_nodes: usize,
     /// How walls entered the lattice.
     pub walls: WallTreatment,
     /// How the window along the flow was made periodic; `None` when the
@@ -424,6 +429,7 @@ impl FlowResult {
             "spacing": self.spacing,
             "nodes": self.nodes,
             "fluid_nodes": self.fluid_nodes,
+            "closed_nodes": self.closed_nodes,
             "boundary": self.walls.name(),
             "sample": self.sample.map(Sample::name),
             "window": self.window,
@@ -600,7 +606,7 @@ fn run(
         });
     }
     let axis = options.axis.index();
-    let mesh = mesh::mesh(domain, options.walls);
+    let mesh = mesh::mesh(domain, options.walls, axis);
     if mesh.wall_links == 0 && mesh.fluid > 0 {
         return Err(Error::InvalidParameter {
             name: "sphere count",
@@ -611,7 +617,7 @@ fn run(
     }
     let dx = domain.dx;
     let lattice_volume: Real = domain.extent.iter().map(|e| e / dx).product();
-    let node_porosity = mesh.fluid as Real / total as Real;
+    let node_porosity = (mesh.fluid + mesh.closed) as Real / total as Real;
     let porosity = porosity_in(pack, &setup.region)?;
     let window = [0, 1, 2].map(|a| [setup.region.lo[a], setup.region.hi[a]]);
     let width = (!pack.periodic.is(0)).then_some(pack.fracture.width);
@@ -629,6 +635,7 @@ fn run(
         spacing: dx,
         nodes: domain.n,
         fluid_nodes: mesh.fluid,
+        closed_nodes: mesh.closed,
         walls: options.walls,
         sample: (!pack.periodic.is(axis)).then_some(options.sample),
         window,
@@ -641,7 +648,7 @@ fn run(
         bytes: mesh_bytes(&mesh),
         velocity: None,
     };
-    if !percolates(&mesh, domain, axis) {
+    if mesh.fluid == 0 {
         result.seconds = start.elapsed().as_secs_f64();
         return Ok(result);
     }
@@ -794,54 +801,4 @@ fn guess_permeability(domain: &mesh::Domain, setup: &domain::Setup, porosity: Re
     let narrowest =
         (0..3).filter(|&a| !domain.periodic[a]).map(|a| domain.extent[a] / domain.dx).fold(Real::INFINITY, Real::min);
     if narrowest.is_finite() { narrowest * narrowest / 12.0 } else { 1.0 }
-}
-
-/// Whether some fluid path crosses the periodic flow axis: a flood fill that
-/// counts how often it wraps around; a cluster that meets itself with a
-/// different wrap count carries flow.
-fn percolates(mesh: &Mesh, domain: &mesh::Domain, axis: usize) -> bool {
-    let n = domain.n;
-    let mut wraps = vec![i32::MIN; mesh.fluid];
-    let mut stack = Vec::new();
-    let node_of_slot = |s: u32| {
-        let s = s as usize;
-        let block = s / (Q * BLOCK);
-        block * BLOCK + s % BLOCK
-    };
-    for seed in 0..mesh.fluid {
-        if wraps[seed] != i32::MIN {
-            continue;
-        }
-        wraps[seed] = 0;
-        stack.push(seed);
-        while let Some(node) = stack.pop() {
-            let here = mesh.cell[node] as usize;
-            let coordinate = [here % n[0], (here / n[0]) % n[1], here / (n[0] * n[1])][axis];
-            for j in 1..Q {
-                let source = node_of_slot(mesh.pull[18 * node + j - 1]);
-                if source == node {
-                    continue;
-                }
-                // The source sits at -c_j; crossing the seam changes the wrap count.
-                let step = -C[j][axis];
-                let there = mesh.cell[source] as usize;
-                let c2 = [there % n[0], (there / n[0]) % n[1], there / (n[0] * n[1])][axis];
-                let crossed = if step > 0 && c2 < coordinate {
-                    1
-                } else if step < 0 && c2 > coordinate {
-                    -1
-                } else {
-                    0
-                };
-                let w = wraps[node] + crossed;
-                if wraps[source] == i32::MIN {
-                    wraps[source] = w;
-                    stack.push(source);
-                } else if wraps[source] != w {
-                    return true;
-                }
-            }
-        }
-    }
-    false
 }

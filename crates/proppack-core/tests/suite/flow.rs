@@ -208,7 +208,28 @@ fn closed_pores_have_no_permeability() {
     let result = permeability(&pack, &FlowOptions { resolution: 16.0, ..FlowOptions::default() }).unwrap();
     assert_eq!(result.status, FlowStatus::NoPath);
     assert_eq!(result.k, Some(0.0));
-    assert!(result.fluid_nodes > 0 && result.steps == 0);
+    // The pockets are fluid, left out of the run: no flow passes them.
+    assert!(result.fluid_nodes == 0 && result.closed_nodes > 0 && result.steps == 0, "{result:?}");
+    assert!(result.node_porosity > 0.0);
+}
+
+#[test]
+fn closed_pockets_beside_the_flow_are_left_out() {
+    // The cell of the test above in a box twice as wide, walls at x = 0 and
+    // 2, periodic along y and z: closed pockets at the corners of the face
+    // x = 0, and an open slit beyond the sphere (1.25 < x < 2) that carries
+    // the flow. The pockets are fluid at rest: counted in the lattice's
+    // porosity, left out of the run (and of its mass refill).
+    use proppack_core::math::point;
+    let mut pack = Packing::from_arrays(Fracture::new(2.0, 1.0, 1.0), vec![point(0.5, 0.5, 0.5)], vec![0.75]).unwrap();
+    pack.periodic = Periodic([false, true, true]);
+    let options = FlowOptions { resolution: 18.0, tolerance: 1e-10, max_steps: 40_000, ..FlowOptions::default() };
+    let result = permeability(&pack, &options).unwrap();
+    assert!(result.closed_nodes > 0, "{result:?}");
+    assert!(result.converged(), "{:?} after {} steps", result.status, result.steps);
+    let lattice = result.nodes.iter().product::<usize>() as f64;
+    let fluid = (result.fluid_nodes + result.closed_nodes) as f64;
+    assert!((result.node_porosity - fluid / lattice).abs() < 1e-15);
 }
 
 #[test]
