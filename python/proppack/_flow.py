@@ -160,10 +160,15 @@ def permeability(
         ``FLOW_DEFAULTS["resolution"]``); the spacing is adjusted so that
         periodic sides hold whole numbers of nodes (``result.resolution``).
     boundary : "interpolated" or "halfway", optional
-    tau, tolerance, max_steps, margin, node_limit : optional
-        Relaxation time, convergence tolerance (relative change of the mean
-        flow over 50 steps, three times in a row), step cap, bulk margin in
-        diameters, and the largest lattice (nodes) accepted; defaults in
+    tau : float, optional
+        Relaxation time. The steady state does not depend on it, the number
+        of steps does; by default (``None``) it is chosen from the geometry
+        for the fewest steps, from 0.6 (packs sampled over many grains) to
+        1.5 (single periodic cells); ``result.tau`` says which was used.
+    tolerance, max_steps, margin, node_limit : optional
+        Convergence tolerance (relative change of the mean flow over 50
+        steps, three times in a row), step cap, bulk margin in diameters,
+        and the largest lattice (nodes) accepted; defaults in
         ``FLOW_DEFAULTS``.
     window : (lo, hi), optional
         The sample window along the flow axis instead of the bulk.

@@ -34,9 +34,11 @@ pub struct Args {
     /// (bounce-back on the voxel image).
     #[arg(long, value_enum, default_value_t = Boundary::Interpolated)]
     boundary: Boundary,
-    /// Relaxation time tau (the steady state does not depend on it).
-    #[arg(long, allow_hyphen_values = true, default_value_t = flow::DEFAULT_TAU)]
-    tau: f64,
+    /// Relaxation time tau (the steady state does not depend on it, the
+    /// number of steps does) [default: chosen from the geometry, 0.6 for
+    /// packs sampled over many grains up to 1.5 for single periodic cells]
+    #[arg(long, allow_hyphen_values = true)]
+    tau: Option<f64>,
     /// Convergence tolerance on the relative change of the mean flow over 50 steps.
     #[arg(long, allow_hyphen_values = true, default_value_t = flow::DEFAULT_TOLERANCE)]
     tolerance: f64,

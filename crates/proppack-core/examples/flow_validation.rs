@@ -6,7 +6,8 @@
 //!
 //! Tables: `cells` (simple and body-centred cubic arrays against Zick &
 //! Homsy 1982 and Sangani & Acrivos 1982, every resolution, both wall
-//! treatments), `tau`, `random` (bulk of random packs against van der Hoef,
+//! treatments), `tau`, `tau-steps` (steps to the tolerance against tau, and
+//! the automatic choice), `random` (bulk of random packs against van der Hoef,
 //! Beetstra & Kuipers 2005 and Kozeny-Carman; k_y and k_z), `fractures
 //! [RES...]` (k(w/d) for narrow fractures, periodic along the height), `speed` (MLUPS on one and two threads,
 //! bytes per fluid node), `samples` (mirrored window against free-fluid
@@ -16,7 +17,7 @@
 //! (the default scene, one thread; `threads=N` for N), `default-slab [RES...]` (the same scene
 //! in a 5 d window at 6-24 nodes per d: the resolution study), `convergence` (the error of stopping at
 //! each tolerance, against runs converged to 1e-8). No argument: all but
-//! `default`, `samples`, `anisotropy` and `convergence` (the long ones).
+//! `default`, `samples`, `anisotropy`, `convergence` and `tau-steps` (the long ones).
 
 use std::fmt::Write as _;
 use std::ops::ControlFlow;
@@ -95,7 +96,7 @@ fn tau() {
     let pack = cell(Form::Cubic, c, 1);
     let d = 2.0 * pack.radii[0];
     for walls in TREATMENTS {
-        let k_of = |tau| run(&pack, &FlowOptions { resolution: 12.0, walls, tau, ..FlowOptions::default() });
+        let k_of = |tau| run(&pack, &FlowOptions { resolution: 12.0, walls, tau: Some(tau), ..FlowOptions::default() });
         let base = k_of(1.0).k.unwrap();
         for tau in [0.6, 0.8, 1.0, 1.2, 1.5] {
             let r = k_of(tau);
@@ -110,6 +111,44 @@ fn tau() {
             );
         }
     }
+}
+
+/// Steps to the default tolerance against tau, and what the automatic
+/// choice picks: periodic cells (one cell, 8 and 12 nodes per d) and the
+/// default scene's slab at 6 nodes per d.
+fn tau_steps() {
+    println!("\n### Steps to the default tolerance against tau\n");
+    println!("| case | nodes per d | tau 0.6 | 0.8 | 1 | 1.5 | automatic (tau) | k, automatic vs tau = 1 |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- |");
+    let row = |name: &str, pack: &Packing, options: FlowOptions| {
+        let steps = [0.6, 0.8, 1.0, 1.5].map(|tau| run(pack, &FlowOptions { tau: Some(tau), ..options.clone() }));
+        let auto = run(pack, &options);
+        let k1 = steps[2].k.unwrap();
+        println!(
+            "| {name} | {:.2} | {} | {} | {} | {} | {} ({}) | {:+.1e} |",
+            auto.resolution,
+            steps[0].steps,
+            steps[1].steps,
+            steps[2].steps,
+            steps[3].steps,
+            auto.steps,
+            auto.tau,
+            auto.k.unwrap() / k1 - 1.0
+        );
+    };
+    for (form, c, name) in [
+        (Form::Cubic, 0.125, "SC c = 0.125"),
+        (Form::Cubic, 0.216, "SC c = 0.216"),
+        (Form::Cubic, std::f64::consts::PI / 6.0, "SC touching"),
+        (Form::Bcc, 0.125, "BCC c = 0.125"),
+    ] {
+        for res in [8.0, 12.0] {
+            row(name, &cell(form, c, 1), FlowOptions { resolution: res, ..FlowOptions::default() });
+        }
+    }
+    let pack = simulate(&Scene::default(), &Options::with_seed(1)).expect("pack");
+    let slab = FlowOptions { resolution: 6.0, window: Some(DEFAULT_SLAB), ..FlowOptions::default() };
+    row("default scene, 5 d slab", &pack, slab);
 }
 
 /// van der Hoef, Beetstra & Kuipers (2005): F = 10c/(1-c)^2 + (1-c)^2 (1 + 1.5 sqrt c),
@@ -460,6 +499,9 @@ fn main() {
     }
     if wants("tau") {
         tau();
+    }
+    if args.iter().any(|a| a == "tau-steps") {
+        tau_steps();
     }
     if wants("random") {
         random();

@@ -39,7 +39,7 @@ fn options(
         o.walls = WallTreatment::from_name(&name).unwrap_or_default();
     }
     if let Some(v) = tau {
-        o.tau = convert::real("tau", v)?;
+        o.tau = Some(convert::real("tau", v)?);
     }
     if let Some(v) = tolerance {
         o.tolerance = convert::real("tolerance", v)?;

@@ -159,13 +159,12 @@ impl Sample {
 pub const DEFAULT_BUFFER: Real = 2.0;
 /// Default [`FlowOptions::resolution`]: lattice nodes per Sauter mean diameter.
 pub const DEFAULT_RESOLUTION: Real = 12.0;
-/// Default [`FlowOptions::tau`]. With TRT at the magic parameter the steady
-/// state does not depend on tau (measured to 3e-5, the tolerance, for both
-/// wall treatments on the arrays, and to 3e-7 on a coarse random pack since
-/// links without a fluid node behind bounce back; BENCHMARKS.md), and a
-/// larger tau reaches it in fewer steps (1.5 about 0.6 of those of 1). 1
-/// stays the default: runs at tau = 1 were stable everywhere we ran them.
-pub const DEFAULT_TAU: Real = 1.0;
+/// Range of the relaxation time chosen when [`FlowOptions::tau`] is `None`
+/// (see [`auto_tau`]): the range over which the steady `k` was measured not
+/// to depend on tau (3e-5, the tolerance, on the arrays for both wall
+/// treatments; 3e-7 on a coarse random pack; BENCHMARKS.md) and every run
+/// of the test suite and the benchmarks was stable.
+pub const AUTO_TAU_RANGE: [Real; 2] = [0.6, 1.5];
 /// Smallest accepted resolution.
 pub const MIN_RESOLUTION: Real = 4.0;
 /// Default [`FlowOptions::tolerance`]. Against runs converged to 1e-8, a run
@@ -206,8 +205,12 @@ pub struct FlowOptions {
     pub resolution: Real,
     /// How walls enter the lattice.
     pub walls: WallTreatment,
-    /// Relaxation time `tau+` of the symmetric moments (viscosity `(tau - 1/2)/3`).
-    pub tau: Real,
+    /// Relaxation time `tau+` of the symmetric moments (viscosity `(tau -
+    /// 1/2)/3`). The steady state does not depend on it (TRT at the magic
+    /// parameter), only the number of steps to reach it does; `None` (the
+    /// default) picks the one for the fewest steps from the geometry
+    /// ([`auto_tau`]). The result says which was used.
+    pub tau: Option<Real>,
     /// Converged when the relative change of the mean flow over 50 steps
     /// stays below this for three looks in a row.
     pub tolerance: Real,
@@ -240,7 +243,7 @@ impl Default for FlowOptions {
             axis: Axis::Z,
             resolution: DEFAULT_RESOLUTION,
             walls: WallTreatment::default(),
-            tau: DEFAULT_TAU,
+            tau: None,
             tolerance: DEFAULT_TOLERANCE,
             max_steps: DEFAULT_MAX_STEPS,
             margin: crate::analysis::DEFAULT_BULK_MARGIN_DIAMETERS,
@@ -264,10 +267,12 @@ impl FlowOptions {
                 rule: "must be at least 4 nodes per diameter",
             });
         }
-        if !(self.tau > 0.5 && self.tau.is_finite()) {
+        if let Some(tau) = self.tau
+            && !(tau > 0.5 && tau.is_finite())
+        {
             return Err(Error::InvalidParameter {
                 name: "tau",
-                value: self.tau.into(),
+                value: tau.into(),
                 rule: "must be finite and above 0.5",
             });
         }
@@ -621,7 +626,12 @@ fn run(
     let porosity = porosity_in(pack, &setup.region)?;
     let window = [0, 1, 2].map(|a| [setup.region.lo[a], setup.region.hi[a]]);
     let width = (!pack.periodic.is(0)).then_some(pack.fracture.width);
-    let nu = (options.tau - 0.5) * CS2;
+    // Aim the force at a small superficial velocity: from Kozeny-Carman on the
+    // node porosity, or the slit formula when there are no spheres.
+    let k_guess = guess_permeability(domain, &setup, node_porosity);
+    let longest = domain.n.iter().copied().max().unwrap_or(1) as Real;
+    let tau = options.tau.unwrap_or_else(|| auto_tau(k_guess, node_porosity, longest));
+    let nu = (tau - 0.5) * CS2;
     let mut result = FlowResult {
         axis: options.axis,
         status: FlowStatus::NoPath,
@@ -639,7 +649,7 @@ fn run(
         walls: options.walls,
         sample: (!pack.periodic.is(axis)).then_some(options.sample),
         window,
-        tau: options.tau,
+        tau,
         steps: 0,
         seconds: 0.0,
         mlups: 0.0,
@@ -652,12 +662,9 @@ fn run(
         result.seconds = start.elapsed().as_secs_f64();
         return Ok(result);
     }
-    // Aim the force at a small superficial velocity: from Kozeny-Carman on the
-    // node porosity, or the slit formula when there are no spheres.
-    let k_guess = guess_permeability(domain, &setup, node_porosity);
     let mut force = [0.0; 3];
     force[axis] = TARGET_VELOCITY * nu / k_guess;
-    let collision = Collision::trt(options.tau, force);
+    let collision = Collision::trt(tau, force);
     let mut state = kernel::Populations::new(&mesh);
     let k_of = |sum: Real| nu * sum / lattice_volume / force[axis] * dx * dx;
     let loop_start = Instant::now();
@@ -789,6 +796,32 @@ fn mesh_bytes(mesh: &Mesh) -> usize {
         + mesh.cell.len() * 4
         + mesh.links.len() * std::mem::size_of::<mesh::Link>()
         + mesh.link_start.len() * 4
+}
+
+/// The relaxation time that reaches the steady state in the fewest steps,
+/// from the first guess `k` of the permeability (lattice units), the node
+/// porosity and the longest side of the lattice box (nodes), within
+/// [`AUTO_TAU_RANGE`].
+///
+/// Two slow modes decide the steps: the flow in a pore settles by viscous
+/// diffusion, in a time of about `k / (porosity nu)` (faster for a larger
+/// viscosity `nu`), and the pressure evens out over the sample by the
+/// diffusion of density through the pore space, with a diffusivity
+/// `cs^2 k / (porosity nu)` (slower for a larger `nu`), in a time of about
+/// `porosity nu L^2 / (pi^2 cs^2 k)`. They are equal at `nu* = pi cs k /
+/// (porosity L)`; the viscosity used is four times that, a factor measured
+/// on the touching simple cubic cell at 8 nodes per d, the one case in
+/// between the two limits. Measured (BENCHMARKS.md, "Choosing tau"): a
+/// dense random pack sampled over many grains needs the fewest steps at
+/// tau = 0.6 (the slab of the default scene at 6 nodes per d: 450 steps,
+/// against 1300 at tau = 1 and 2050 at 1.5), a single periodic cell at the
+/// top of the range (simple cubic c = 0.216 at 12 nodes per d: 450 at 1.5,
+/// 750 at 1, 2800 at 0.6); the rule gives 0.6 and 1.5 there.
+pub fn auto_tau(k: Real, porosity: Real, longest: Real) -> Real {
+    let nu = 4.0 * std::f64::consts::PI * CS2.sqrt() * k / (porosity * longest);
+    // To two decimals: a choice of speed, not of accuracy.
+    let tau = (100.0 * (0.5 + nu / CS2)).round() / 100.0;
+    if tau.is_finite() { tau.clamp(AUTO_TAU_RANGE[0], AUTO_TAU_RANGE[1]) } else { AUTO_TAU_RANGE[1] }
 }
 
 /// A first guess of `k` in lattice units, to size the body force.

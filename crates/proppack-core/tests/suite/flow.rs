@@ -17,7 +17,7 @@ fn slit(w: f64, side: f64) -> Packing {
 }
 
 fn tight(resolution: f64, walls: WallTreatment, tau: f64) -> FlowOptions {
-    FlowOptions { resolution, walls, tau, tolerance: 1e-13, max_steps: 400_000, ..FlowOptions::default() }
+    FlowOptions { resolution, walls, tau: Some(tau), tolerance: 1e-13, max_steps: 400_000, ..FlowOptions::default() }
 }
 
 /// Largest deviation of the nodal profile `u(x_i)` across the slit from the
@@ -104,8 +104,12 @@ fn interpolated_walls_do_not_depend_on_tau() {
     // CLI with TRT at a fixed magic parameter: the steady state is the same
     // for every tau (to the convergence tolerance).
     let pack = cubic_cell("sc", 0.216);
-    let k =
-        |tau| permeability(&pack, &FlowOptions { resolution: 8.0, tau, ..FlowOptions::default() }).unwrap().k.unwrap();
+    let k = |tau| {
+        permeability(&pack, &FlowOptions { resolution: 8.0, tau: Some(tau), ..FlowOptions::default() })
+            .unwrap()
+            .k
+            .unwrap()
+    };
     let (a, b) = (k(0.6), k(1.2));
     assert!((a / b - 1.0).abs() < 1e-4, "{a} {b}");
 }
@@ -119,7 +123,7 @@ fn interpolated_walls_do_not_depend_on_tau_in_a_random_pack() {
     // tau = 0.6 and +2.4 % at 1.5 against tau = 1 on this pack.
     let pack = pack_with_nodes_walled_along_z();
     let k = |tau| {
-        let options = FlowOptions { resolution: 8.0, tau, tolerance: 1e-7, ..FlowOptions::default() };
+        let options = FlowOptions { resolution: 8.0, tau: Some(tau), tolerance: 1e-7, ..FlowOptions::default() };
         permeability(&pack, &options).unwrap().k.unwrap()
     };
     let at_one = k(1.0);
@@ -260,7 +264,7 @@ fn bad_options_are_refused_with_the_value_and_the_limit() {
         "resolution 3 is invalid: must be at least 4 nodes per diameter"
     );
     assert!(err(FlowOptions { resolution: f64::NAN, ..FlowOptions::default() }).contains("NaN"));
-    assert!(err(FlowOptions { tau: 0.5, ..FlowOptions::default() }).contains("tau 0.5"));
+    assert!(err(FlowOptions { tau: Some(0.5), ..FlowOptions::default() }).contains("tau 0.5"));
     let mut open = Packing::from_arrays(Fracture::new(1.0, 1.0, 1.0), vec![], vec![]).unwrap();
     open.periodic = Periodic::ALL;
     let unbounded = permeability(&open, &FlowOptions::default()).unwrap_err().to_string();
@@ -340,7 +344,7 @@ fn walls_almost_on_a_node_do_not_grow_a_mode() {
     check(&pack).unwrap();
     let options = FlowOptions {
         resolution: 6.0,
-        tau: 2.0,
+        tau: Some(2.0),
         window: Some([8.5, 9.7]),
         tolerance: 1e-300,
         max_steps: 6000,
