@@ -54,6 +54,22 @@ def test_simple_cubic_cell_against_zick_and_homsy():
     assert "k=" in repr(result) and "D" in repr(result)
 
 
+def test_tau_is_chosen_from_the_geometry_unless_given():
+    # A single periodic cell settles fastest at the top of the range, a pack
+    # sampled over many grains at the bottom (the pressure evens out faster);
+    # the steady k does not depend on it.
+    assert proppack.FLOW_DEFAULTS["tau"] is None
+    cell = proppack.lattice("sc", solid_fraction=0.216)
+    assert proppack.permeability(cell, resolution=8).tau == 1.5
+    pack = proppack.simulate(width=3, height=3, length=6, diameter=1, seed=1)
+    chosen = proppack.permeability(pack, resolution=4)
+    fixed = proppack.permeability(pack, resolution=4, tau=1.0)
+    assert (chosen.tau, fixed.tau) == (0.6, 1.0)
+    assert chosen.steps < fixed.steps
+    assert chosen.k == pytest.approx(fixed.k, rel=1e-4)
+    assert chosen.closed_nodes > 0 and chosen.fluid_nodes > 0
+
+
 def test_velocity_field_and_dict():
     result = proppack.permeability(slit(), resolution=6, velocity=True)
     assert result.velocity.shape == result.nodes + (3,)

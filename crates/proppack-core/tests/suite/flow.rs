@@ -237,6 +237,36 @@ fn closed_pockets_beside_the_flow_are_left_out() {
 }
 
 #[test]
+fn tau_is_chosen_from_the_geometry_unless_given() {
+    use proppack_core::flow::{AUTO_TAU_RANGE, auto_tau};
+    let [low, high] = AUTO_TAU_RANGE;
+    // The rule: the viscosity where the viscous time k / (porosity nu) and
+    // the pressure's porosity nu L^2 / (pi^2 cs^2 k) meet, times 4, clamped.
+    let cs = (1.0f64 / 3.0).sqrt();
+    let k_for = |tau: f64, porosity: f64, longest: f64| {
+        (tau - 0.5) / 3.0 * porosity * longest / (4.0 * std::f64::consts::PI * cs)
+    };
+    assert_eq!(auto_tau(k_for(1.0, 0.4, 100.0), 0.4, 100.0), 1.0);
+    assert_eq!(auto_tau(k_for(1.2, 0.4, 100.0), 0.4, 200.0), 0.85, "twice as long: half the viscosity");
+    assert_eq!(auto_tau(1e3, 0.4, 10.0), high);
+    assert_eq!(auto_tau(1e-3, 0.4, 1e3), low);
+    assert_eq!(auto_tau(1.0, 0.0, 10.0), high, "no porosity: any tau, the run has no path");
+    // A single periodic cell gets the top of the range, a pack sampled over
+    // many grains the bottom; fewer steps, the same k.
+    let cell =
+        unit_cell(Form::Cubic, &CellOptions { diameter: 1.0, solid_fraction: Some(0.216), cells: [1; 3] }).unwrap();
+    assert_eq!(permeability(&cell, &FlowOptions { resolution: 8.0, ..FlowOptions::default() }).unwrap().tau, high);
+    let pack = pack_with_nodes_walled_along_z();
+    let options = FlowOptions { resolution: 4.0, ..FlowOptions::default() };
+    let chosen = permeability(&pack, &options).unwrap();
+    let fixed = permeability(&pack, &FlowOptions { tau: Some(1.0), ..options }).unwrap();
+    assert_eq!((chosen.tau, fixed.tau), (low, 1.0));
+    assert!(chosen.steps < fixed.steps, "{} steps against {}", chosen.steps, fixed.steps);
+    let change = chosen.k.unwrap() / fixed.k.unwrap() - 1.0;
+    assert!(change.abs() < 1e-4, "k moved by {change:e}");
+}
+
+#[test]
 fn an_interrupted_run_claims_no_permeability() {
     let pack = cubic_cell("sc", 0.216);
     let result =
@@ -309,24 +339,27 @@ fn richardson_estimate_from_two_resolutions() {
 }
 
 #[test]
-#[ignore = "160,000 steps of 688 nodes: 10 s in release; run in release (scripts/test.sh does)"]
+#[ignore = "twice 160,000 steps of 584 fluid nodes: 20 s in release; run in release (scripts/test.sh does)"]
 fn nodes_with_many_wall_links_do_not_grow_a_mode() {
     // At 4 nodes per d this pack has nodes with 12 of their 18 links in
     // walls. With the linear rule of Bouzidi et al. on the links without a
     // fluid node behind, a mode on them grew by e every ~10,000 steps: k
     // drifted from 1.0856e-3 (converged at the default tolerance, 700 steps)
     // to 1.0913e-3 at 100,000 steps and the run failed as unstable at step
-    // 152,150 (Mach 0.35). Those links bounce back now; held past
-    // convergence the run stays where it converged.
+    // 152,150 (Mach 0.35), at tau = 1. Those links bounce back now; held
+    // past convergence the run stays where it converged, at tau = 1 and at
+    // the tau the solver picks for this pack (0.6).
     let pack = pack_with_nodes_walled_along_z();
-    let options = FlowOptions { resolution: 4.0, ..FlowOptions::default() };
-    let converged = permeability(&pack, &options).unwrap();
-    assert!(converged.converged());
-    let held = permeability(&pack, &FlowOptions { tolerance: 1e-300, max_steps: 160_000, ..options }).unwrap();
-    // A bitwise-steady state would stop it early as converged, which passes too.
-    assert!(held.steps == 160_000 || held.converged(), "{:?} at step {}", held.status, held.steps);
-    let drift = held.k_last / converged.k.unwrap() - 1.0;
-    assert!(drift.abs() < 1e-4, "k moved by {drift:e} after convergence");
+    for tau in [Some(1.0), None] {
+        let options = FlowOptions { resolution: 4.0, tau, ..FlowOptions::default() };
+        let converged = permeability(&pack, &options).unwrap();
+        assert!(converged.converged());
+        let held = permeability(&pack, &FlowOptions { tolerance: 1e-300, max_steps: 160_000, ..options }).unwrap();
+        // A bitwise-steady state would stop it early as converged, which passes too.
+        assert!(held.steps == 160_000 || held.converged(), "{tau:?}: {:?} at step {}", held.status, held.steps);
+        let drift = held.k_last / converged.k.unwrap() - 1.0;
+        assert!(drift.abs() < 1e-4, "{tau:?}: k moved by {drift:e} after convergence");
+    }
 }
 
 #[test]
