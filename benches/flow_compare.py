@@ -64,8 +64,10 @@ SC_DRAG_K = 7.442
 RANDOM_PACK = dict(width=6.0, height=6.0, length=10.0, diameter=1.0, seed=1)
 RANDOM_AXIS = 2  # z, the deposition axis: the window is mirrored
 
-# The solver settings every LBM run shares: proppack's defaults (main() reads tau, tolerance and
-# max_steps from proppack.FLOW_DEFAULTS, so that lbmpy converges by proppack's own rule).
+# The solver settings every LBM run shares: proppack's defaults for the tolerance and max_steps
+# (main() reads them from proppack.FLOW_DEFAULTS, so that lbmpy converges by proppack's own rule),
+# and tau = 1 for both tools (proppack's default chooses tau from the geometry; here both run the
+# same collision).
 TAU = 1.0
 TOLERANCE = 1e-5
 CHECK_EVERY = 50  # steps between two measurements of the mean flow
@@ -304,7 +306,9 @@ def run_proppack(pack: Any, axis: int, resolution: float, boundary: str, threads
     import proppack
 
     t0 = time.perf_counter()
-    res = proppack.permeability(pack, axis="xyz"[axis], resolution=resolution, boundary=boundary, threads=threads)
+    res = proppack.permeability(
+        pack, axis="xyz"[axis], resolution=resolution, boundary=boundary, tau=TAU, threads=threads
+    )
     wall = time.perf_counter() - t0
     d = 2.0 * float(np.max(pack.radii))
     out = {
@@ -315,7 +319,8 @@ def run_proppack(pack: Any, axis: int, resolution: float, boundary: str, threads
         "nodes": list(res.nodes),
         "spacing": res.spacing,
         "window": [list(w) for w in res.window],
-        "fluid_nodes": res.fluid_nodes,
+        # Every fluid node of the image, those left out as closed pockets included.
+        "fluid_nodes": res.fluid_nodes + res.closed_nodes,
         "converged": res.converged,
         "status": res.status,
         "k_d2": (res.k if res.k is not None else res.k_last) / d**2,
@@ -1023,8 +1028,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     except ImportError:
         print("proppack is not importable: run this with a Python that has it (pip install .)", file=sys.stderr)
         return 2
-    global TAU, TOLERANCE, MAX_STEPS
-    TAU, TOLERANCE, MAX_STEPS = (proppack.FLOW_DEFAULTS[key] for key in ("tau", "tolerance", "max_steps"))
+    global TOLERANCE, MAX_STEPS
+    TOLERANCE, MAX_STEPS = (proppack.FLOW_DEFAULTS[key] for key in ("tolerance", "max_steps"))
     if args.smoke:
         args.sc_res_proppack, args.sc_res_halfway, args.sc_res_lbmpy, args.sc_res_pnm = [8], [8], [8], [8]
         args.rnd_res_proppack, args.rnd_res_halfway, args.rnd_res_lbmpy, args.rnd_res_pnm = [4], [4], [4], [6]

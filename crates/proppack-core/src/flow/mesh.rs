@@ -105,7 +105,7 @@ pub(crate) struct Link {
 /// The meshed domain: fluid nodes and their connectivity.
 #[derive(Debug, Clone)]
 pub(crate) struct Mesh {
-    /// Number of fluid nodes.
+    /// Number of fluid nodes simulated (those of the pore space that carries flow).
     pub fluid: usize,
     /// Fluid nodes left out: their pore space does not wrap around the flow
     /// axis, so its fluid is at rest in the steady state.
@@ -354,7 +354,7 @@ fn close_stagnant(domain: &Domain, solid: &mut [bool], axis: usize) -> usize {
         members.clear();
         let mut flows = false;
         while let Some(node) = stack.pop() {
-            members.push(node);
+            members.push(node as u32);
             let at = domain.node_at(node);
             for c in &C[1..] {
                 let Some((next, wrapped)) = domain.neighbour(at, *c, axis) else { continue };
@@ -373,7 +373,7 @@ fn close_stagnant(domain: &Domain, solid: &mut [bool], axis: usize) -> usize {
         if !flows {
             closed += members.len();
             for &node in &members {
-                solid[node] = true;
+                solid[node as usize] = true;
             }
         }
     }
@@ -486,6 +486,22 @@ mod tests {
         assert_eq!(mesh(&domain, WallTreatment::Halfway, 1).closed, near_face);
         let across = mesh(&domain, WallTreatment::Halfway, 0);
         assert_eq!((across.fluid, across.closed), (0, fluid));
+    }
+
+    #[test]
+    fn a_periodic_side_one_node_long_carries_flow() {
+        // Each node is its own neighbour along y and z, one period away.
+        let domain = Domain {
+            n: [4, 1, 1],
+            dx: 0.25,
+            periodic: [false, true, true],
+            extent: [1.0, 0.25, 0.25],
+            spheres: vec![],
+        };
+        for axis in [1, 2] {
+            let m = mesh(&domain, WallTreatment::Halfway, axis);
+            assert_eq!((m.fluid, m.closed), (4, 0));
+        }
     }
 
     #[test]

@@ -816,7 +816,9 @@ fn mesh_bytes(mesh: &Mesh) -> usize {
 /// tau = 0.6 (the slab of the default scene at 6 nodes per d: 450 steps,
 /// against 1300 at tau = 1 and 2050 at 1.5), a single periodic cell at the
 /// top of the range (simple cubic c = 0.216 at 12 nodes per d: 450 at 1.5,
-/// 750 at 1, 2800 at 0.6); the rule gives 0.6 and 1.5 there.
+/// 750 at 1, 2800 at 0.6); the rule gives 0.6 and 1.5 there. Without a
+/// finite value (no fluid: the run has no path) it returns the top of the
+/// range.
 pub fn auto_tau(k: Real, porosity: Real, longest: Real) -> Real {
     let nu = 4.0 * std::f64::consts::PI * CS2.sqrt() * k / (porosity * longest);
     // To two decimals: a choice of speed, not of accuracy.
