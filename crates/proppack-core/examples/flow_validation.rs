@@ -14,7 +14,8 @@
 //! buffers on random packs), `anisotropy` (k_y against k_z of one random
 //! pack at 8 and 12 nodes per d), `lattices` (k/d^2 of the regular forms
 //! the cubic lattice can take, for docs/lattices.md), `default [RES...]`
-//! (the default scene, one thread; `threads=N` for N), `default-slab [RES...]` (the same scene
+//! (the default scene, one thread; `threads=N` for N; `tau=X`, `tolerance=X` for both
+//! default-scene tables), `default-slab [RES...]` (the same scene
 //! in a 5 d window at 6-24 nodes per d: the resolution study), `convergence` (the error of stopping at
 //! each tolerance, against runs converged to 1e-8). No argument: all but
 //! `default`, `samples`, `anisotropy`, `convergence` and `tau-steps` (the long ones).
@@ -372,17 +373,21 @@ fn speed() {
 /// window's nodes, so that 16-24 nodes per d fit this machine.
 const DEFAULT_SLAB: [f64; 2] = [8.5, 11.5];
 
-/// The default scene at each resolution, in the bulk window or in
-/// `window` along z, on `threads` (k does not depend on it), with its error
-/// against the finest run and the order observed on successive triples.
-fn default_scene(resolutions: &[f64], window: Option<[f64; 2]>, threads: Option<usize>) {
-    let sample = window.map_or_else(|| "bulk".to_owned(), |[lo, hi]| format!("window z in [{lo}, {hi}] mm"));
-    let on = threads.map_or_else(|| "one thread per core".to_owned(), |t| format!("{t} thread(s)"));
-    println!("\n### The default scene (5 x 20 x 20 mm, d = 0.6 mm, seed 1), {sample}, k_z, {on}\n");
+/// The default scene at each resolution with the settings of `base` (the
+/// bulk window or `base.window` along z; threads, tau and tolerance), with
+/// its error against the finest run and the order observed on successive
+/// triples.
+fn default_scene(resolutions: &[f64], base: &FlowOptions) {
+    let sample = base.window.map_or_else(|| "bulk".to_owned(), |[lo, hi]| format!("window z in [{lo}, {hi}] mm"));
+    let on = base.threads.map_or_else(|| "one thread per core".to_owned(), |t| format!("{t} thread(s)"));
+    let tolerance = base.tolerance;
     println!(
-        "| nodes per d | walls | fluid nodes | k (mm^2) | darcy | conductivity (mD.ft) | steps | seconds | MLUPS |"
+        "\n### The default scene (5 x 20 x 20 mm, d = 0.6 mm, seed 1), {sample}, k_z, {on}, tolerance {tolerance:e}\n"
     );
-    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    println!(
+        "| nodes per d | walls | tau | fluid nodes | k (mm^2) | darcy | conductivity (mD.ft) | steps | seconds | MLUPS |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
     let pack = simulate(&Scene::default(), &Options::with_seed(1)).expect("pack");
     let mut ks = Vec::new();
     for &res in resolutions {
@@ -392,7 +397,7 @@ fn default_scene(resolutions: &[f64], window: Option<[f64; 2]>, threads: Option<
         // The full scene at 16 nodes per d has 66 million nodes (28 million
         // fluid, about 7 GB): above the default limit, within this machine.
         let node_limit = 100_000_000;
-        let options = FlowOptions { resolution: res, window, threads, node_limit, ..FlowOptions::default() };
+        let options = FlowOptions { resolution: res, node_limit, ..base.clone() };
         let r = permeability_with(&pack, &options, |p| {
             if p.step % 250 == 0 {
                 eprintln!(
@@ -408,9 +413,10 @@ fn default_scene(resolutions: &[f64], window: Option<[f64; 2]>, threads: Option<
         assert!(r.converged(), "not converged: {:?}", r.status);
         ks.push((r.resolution, r.k.unwrap()));
         println!(
-            "| {:.2} | {} | {} | {:.5e} | {:.2} | {:.0} | {} | {:.0} | {:.2} |",
+            "| {:.2} | {} | {} | {} | {:.6e} | {:.2} | {:.0} | {} | {:.0} | {:.2} |",
             r.resolution,
             r.walls.name(),
+            r.tau,
             r.fluid_nodes,
             r.k.unwrap(),
             r.darcy().unwrap(),
@@ -546,17 +552,28 @@ fn main() {
     if args.iter().any(|a| a == "convergence") {
         convergence();
     }
+    // `tau=X` and `tolerance=X` anywhere: the settings of the default-scene
+    // runs (the solver's defaults otherwise).
+    let setting = |name: &str| args.iter().find_map(|a| a.strip_prefix(name)?.parse::<f64>().ok());
+    let defaults = FlowOptions::default();
+    let tuned = FlowOptions {
+        tau: setting("tau=").or(defaults.tau),
+        tolerance: setting("tolerance=").unwrap_or(defaults.tolerance),
+        ..defaults
+    };
     if let Some(at) = args.iter().position(|a| a == "default-slab") {
         // `default-slab [RESOLUTION...]`: the default scene's 5 d slab (6 to 24 when none).
         let resolutions: Vec<f64> = args[at + 1..].iter().map_while(|a| a.parse().ok()).collect();
         let all = [6.0, 8.0, 12.0, 16.0, 20.0, 24.0];
-        default_scene(if resolutions.is_empty() { &all } else { &resolutions }, Some(DEFAULT_SLAB), None);
+        let slab = FlowOptions { window: Some(DEFAULT_SLAB), ..tuned.clone() };
+        default_scene(if resolutions.is_empty() { &all } else { &resolutions }, &slab);
     }
     if let Some(at) = args.iter().position(|a| a == "default") {
         // `default [RESOLUTION...]`: the resolutions that follow (6 and 8 when none).
         let resolutions: Vec<f64> = args[at + 1..].iter().map_while(|a| a.parse().ok()).collect();
         // `threads=N` anywhere: N threads instead of one (k does not depend on it).
         let threads = args.iter().find_map(|a| a.strip_prefix("threads=")?.parse().ok()).unwrap_or(1);
-        default_scene(if resolutions.is_empty() { &[6.0, 8.0] } else { &resolutions }, None, Some(threads));
+        let bulk = FlowOptions { threads: Some(threads), ..tuned };
+        default_scene(if resolutions.is_empty() { &[6.0, 8.0] } else { &resolutions }, &bulk);
     }
 }
