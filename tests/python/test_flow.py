@@ -200,10 +200,14 @@ def test_runs_in_processes_forked_after_a_run():
 
 
 def test_richardson_estimate():
-    result = proppack.permeability(slit(side=0.7), resolution=16, richardson=True)
-    assert result.coarse_resolution == pytest.approx(result.resolution / 1.5, rel=0.05)
+    # Halfway walls on the node boundaries at 16 and 11 nodes across: k =
+    # w^2/12 + dx^2/24 exactly, an error of pure second order, which the
+    # extrapolation removes.
+    result = proppack.permeability(slit(side=1.0), resolution=16, boundary="halfway", tolerance=1e-12, richardson=True)
+    assert (result.resolution, result.coarse_resolution) == pytest.approx((16, 11), rel=1e-12)
     exact = 1 / 12
-    assert abs(result.k_extrapolated / exact - 1) < 0.8 * abs(result.k / exact - 1)
+    assert result.k == pytest.approx(exact + 1 / (24 * 16**2), rel=1e-9)
+    assert result.k_extrapolated == pytest.approx(exact, rel=1e-9)
     assert result.error_estimate == pytest.approx(abs(result.k - result.k_extrapolated) / result.k_extrapolated)
     assert proppack.permeability(slit(), resolution=8).k_extrapolated is None
 

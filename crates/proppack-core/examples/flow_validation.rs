@@ -4,7 +4,8 @@
 //! cargo run --release -p proppack-core --example flow_validation -- [TABLE...]
 //! ```
 //!
-//! Tables: `cells` (simple and body-centred cubic arrays against Zick &
+//! Tables: `slit` (plane Poiseuille flow between plates off the nodes),
+//! `cells` (simple and body-centred cubic arrays against Zick &
 //! Homsy 1982 and Sangani & Acrivos 1982, every resolution, both wall
 //! treatments), `tau`, `tau-steps` (steps to the tolerance against tau, and
 //! the automatic choice), `random` (bulk of random packs against van der Hoef,
@@ -83,6 +84,57 @@ fn cells() {
                     r.seconds,
                     r.mlups,
                     r.bytes as f64 / r.fluid_nodes as f64,
+                );
+            }
+        }
+    }
+}
+
+/// Plane Poiseuille flow between plates off the nodes: a gap of `n + f`
+/// spacings, the nodes centred in it (interpolated walls) or a gap of whole
+/// nodes (halfway).
+fn slit() {
+    println!("\n### Slit between plates off the nodes (gap 1, flow along z, tolerance 1e-13)\n");
+    println!(
+        "| gap in spacings | walls | tau | nodes | wall q | k | vs node mean of the parabola | vs w^2/12 | profile error | steps |"
+    );
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    for gap in [8.0, 8.1, 8.3, 8.5, 8.7, 8.9, 8.99, 16.3, 16.9] {
+        let dx = 1.0 / gap;
+        let mut pack =
+            Packing::from_arrays(proppack_core::Fracture::new(1.0, 2.0 * dx, 2.0 * dx), vec![], vec![]).expect("slit");
+        pack.periodic = Periodic([false, true, true]);
+        for (walls, taus) in
+            [(WallTreatment::Interpolated, &[0.55, 1.0, 2.0][..]), (WallTreatment::Halfway, &[1.0][..])]
+        {
+            for &tau in taus {
+                let options = FlowOptions {
+                    resolution: gap,
+                    walls,
+                    tau: Some(tau),
+                    tolerance: 1e-13,
+                    max_steps: 400_000,
+                    keep_velocity: true,
+                    ..FlowOptions::default()
+                };
+                let r = run(&pack, &options);
+                let field = r.velocity.as_ref().expect("field");
+                let x: Vec<f64> =
+                    (0..field.dims[0]).map(|i| field.origin[0] + (i as f64 + 0.5) * field.spacing).collect();
+                let parabola: Vec<f64> = x.iter().map(|x| x * (1.0 - x) / 2.0).collect();
+                let u: Vec<f64> = (0..x.len()).map(|i| field.velocity[i][2]).collect();
+                // The field is in units of the superficial velocity: scale it to k.
+                let k = r.k.expect("k");
+                let profile = u.iter().zip(&parabola).map(|(u, p)| (u * k - p).abs()).fold(0.0, f64::max) / 0.125;
+                let node_mean = field.spacing * parabola.iter().sum::<f64>();
+                println!(
+                    "| {gap} | {} | {tau} | {} | {:.3} | {k:.9e} | {:+.1e} | {:+.2e} | {profile:.1e} | {} |",
+                    walls.name(),
+                    x.len(),
+                    x[0] / field.spacing,
+                    k / node_mean - 1.0,
+                    12.0 * k - 1.0,
+                    r.steps
                 );
             }
         }
@@ -502,6 +554,9 @@ fn main() {
     }
     if wants("cells") {
         cells();
+    }
+    if wants("slit") {
+        slit();
     }
     if wants("tau") {
         tau();

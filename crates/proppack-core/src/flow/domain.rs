@@ -21,7 +21,7 @@ use crate::math::Real;
 use crate::pack::Packing;
 
 use super::mesh::{Domain, Sphere};
-use super::{FlowOptions, Sample};
+use super::{FlowOptions, Sample, WallTreatment};
 
 /// What the lattice does along one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,6 +48,10 @@ pub(crate) struct Setup {
     pub region: Region,
     /// The Sauter mean diameter (0 for a pack without spheres).
     pub diameter: Real,
+    /// The length that `resolution` counts nodes across: the Sauter mean
+    /// diameter, or without spheres the narrowest walled gap (else the
+    /// smallest side).
+    pub scale: Real,
     /// With [`Sample::Buffers`]: the node layers of the window along the
     /// flow axis (the buffers are the layers before and after it).
     pub window_layers: Option<std::ops::Range<usize>>,
@@ -103,6 +107,7 @@ pub(crate) fn setup(pack: &Packing, options: &FlowOptions) -> Result<Setup, Erro
     let mut n = [0usize; 3];
     let mut extent = [0.0; 3];
     let mut origin = [0.0; 3];
+    let mut faces = [0.0; 3];
     let mut region = Region::new([0.0; 3], size);
     let mut window_layers = None;
     for a in 0..3 {
@@ -132,8 +137,13 @@ pub(crate) fn setup(pack: &Packing, options: &FlowOptions) -> Result<Setup, Erro
                 window_layers = Some(layers..layers + m);
             }
             Bound::Walls => {
-                n[a] = ((size[a] / dx - 0.5).ceil() as usize).max(1);
+                let (nodes, first) = wall_nodes(size[a] / dx, options.walls);
+                n[a] = nodes;
                 extent[a] = size[a];
+                // Domain coordinates put node i at (i + 1/2) dx: move them
+                // by the offset of the first node, the faces with them.
+                origin[a] = (first - 0.5) * dx;
+                faces[a] = -origin[a];
             }
         }
     }
@@ -193,7 +203,33 @@ pub(crate) fn setup(pack: &Packing, options: &FlowOptions) -> Result<Setup, Erro
             spheres.iter().flat_map(|s| [s.shifted(a, -e), s.shifted(a, e)]).filter(|s| near(s, a, e)).collect();
         spheres.extend(images);
     }
-    Ok(Setup { domain: Domain { n, dx, periodic, extent, spheres }, origin, region, diameter: d, window_layers })
+    Ok(Setup {
+        domain: Domain { n, dx, periodic, extent, faces, spheres },
+        origin,
+        region,
+        diameter: d,
+        scale,
+        window_layers,
+    })
+}
+
+/// The nodes across a gap of `gap` spacings between two no-slip walls, and
+/// the distance of the first node from the first wall (in spacings).
+///
+/// Halfway bounce-back puts each wall half a spacing beyond the last node,
+/// so the nodes start half a spacing from the first wall and their number is
+/// the gap rounded to whole nodes. Interpolated walls see the true gap: the
+/// nodes are centred in it, `gap` rounded down of them, so that both walls
+/// sit at a fraction `q = (1 + frac(gap)) / 2` in `[1/2, 1)` of their links,
+/// where the rule for plane walls is exact ([`super::mesh::plane_weights`]).
+pub(crate) fn wall_nodes(gap: Real, walls: WallTreatment) -> (usize, Real) {
+    match walls {
+        WallTreatment::Halfway => (((gap - 0.5).ceil() as usize).max(1), 0.5),
+        WallTreatment::Interpolated => {
+            let nodes = (gap.floor() as usize).max(1);
+            (nodes, 0.5 * (gap - nodes as Real + 1.0))
+        }
+    }
 }
 
 /// The node spacing nearest `wanted` that fits a whole number of nodes into

@@ -26,7 +26,10 @@
 //! node's own, which is bounce-back; interpolated walls then correct that
 //! value ([`Link`]), with the one value they need that the node does not
 //! read in the step (its previous post-collision population towards the
-//! fluid) saved per link.
+//! fluid) saved per link. Links into plane walls need one more, the same
+//! population of the node behind, which that node hands over after its
+//! collision ([`Export`]) into a buffer of the step's parity, read at the
+//! next step.
 //!
 //! Every node's update depends only on the previous step, and reductions
 //! add per-block sums in block order, so results are bitwise identical for
@@ -41,7 +44,7 @@ use rayon::prelude::*;
 use crate::math::Real;
 
 use super::d3q19::{C, Q, W, opposite};
-use super::mesh::{BLOCK, Link, Mesh, TILE};
+use super::mesh::{BLOCK, Export, Link, Mesh, TILE, plane_weights};
 
 /// The relaxation rates and the body force of a run.
 #[derive(Debug, Clone, Copy)]
@@ -97,6 +100,8 @@ struct Rates {
     linear_force: [Real; 9],
     /// `3 g- w c_i.F` of each pair: its antisymmetric force term, constant.
     odd_force: [Real; 9],
+    /// The relaxation time, for the plane walls' rule ([`plane_weights`]).
+    tau: Real,
 }
 
 impl Rates {
@@ -117,6 +122,7 @@ impl Rates {
             keep_minus: 0.5 * (1.0 - wm),
             linear_force: std::array::from_fn(|p| 9.0 * gp * W[2 * p + 1] * cf[p]),
             odd_force: std::array::from_fn(|p| 3.0 * gm * W[2 * p + 1] * cf[p]),
+            tau: 1.0 / wp,
         }
     }
 }
@@ -266,6 +272,13 @@ pub(crate) struct Populations {
     pop: Vec<AtomicU64>,
     /// Per [`Link`] of the mesh: its node's post-collision `f_j` of the last step.
     saved: Vec<AtomicU64>,
+    /// The same for the plane links.
+    plane_saved: Vec<AtomicU64>,
+    /// Per plane link, what its node behind handed over ([`Export`]), by
+    /// the parity of the step that wrote it: a step reads the values of the
+    /// step before while it writes its own, so no slot is read and written
+    /// in one step.
+    handed: [Vec<AtomicU64>; 2],
     /// Steps done; even: the next step is an even one.
     steps: usize,
     /// Mass the interpolated walls added in the last step (see [`Populations::step`]).
@@ -289,12 +302,21 @@ fn store(slot: &AtomicU64, value: Real) {
 impl Populations {
     /// The fluid at rest.
     pub(crate) fn new(mesh: &Mesh) -> Populations {
-        Populations { pop: zeros(mesh.population_len()), saved: zeros(mesh.links.len()), steps: 0, leak: 0.0 }
+        let planes = mesh.plane_links.len();
+        Populations {
+            pop: zeros(mesh.population_len()),
+            saved: zeros(mesh.links.len()),
+            plane_saved: zeros(planes),
+            handed: [zeros(planes), zeros(planes)],
+            steps: 0,
+            leak: 0.0,
+        }
     }
 
     /// Bytes held.
     pub(crate) fn bytes(&self) -> usize {
-        (self.pop.len() + self.saved.len()) * std::mem::size_of::<AtomicU64>()
+        let slots = self.pop.len() + self.saved.len() + 3 * self.plane_saved.len();
+        slots * std::mem::size_of::<AtomicU64>()
     }
 
     /// One time step (stream, rebuild the wall populations, collide).
@@ -317,7 +339,13 @@ impl Populations {
     /// their masses is held.
     pub(crate) fn step(&mut self, mesh: &Mesh, k: &Collision) {
         let rates = Rates::new(k);
-        let saved = &self.saved;
+        let parity = self.steps % 2;
+        let walls = Walls {
+            saved: &self.saved,
+            plane_saved: &self.plane_saved,
+            handed: &self.handed[1 - parity],
+            hand: &self.handed[parity],
+        };
         let refill = if mesh.fluid == 0 { 0.0 } else { -self.leak / mesh.fluid as Real };
         let leaks: Vec<Real> = if self.steps % 2 == 0 {
             self.pop
@@ -325,14 +353,14 @@ impl Populations {
                 .enumerate()
                 .map(|(block, chunk)| {
                     let chunk: &mut [AtomicU64; Q * BLOCK] = chunk.try_into().expect("whole blocks");
-                    even_block(mesh, &rates, saved, refill, block, chunk)
+                    even_block(mesh, &rates, &walls, refill, block, chunk)
                 })
                 .collect()
         } else {
             let pop = &self.pop;
             (0..mesh.fluid.div_ceil(BLOCK))
                 .into_par_iter()
-                .map(|block| odd_block(mesh, &rates, saved, refill, block, pop))
+                .map(|block| odd_block(mesh, &rates, &walls, refill, block, pop))
                 .collect()
         };
         self.leak = leaks.iter().sum();
@@ -363,13 +391,46 @@ impl Populations {
     }
 }
 
-/// The wall links of the tile of nodes `first..first + TILE`, and the saved
-/// value of each.
+/// What the wall links keep between steps (see [`Link`], [`Export`]).
+struct Walls<'a> {
+    /// Per link: its node's post-collision `f_j` of the step before.
+    saved: &'a [AtomicU64],
+    /// The same per plane link.
+    plane_saved: &'a [AtomicU64],
+    /// Per plane link: what its node behind handed over in the step before.
+    handed: &'a [AtomicU64],
+    /// Where this step's nodes hand their values over.
+    hand: &'a [AtomicU64],
+}
+
+/// The range of a tile's items in a list indexed by `start` (see [`Mesh::link_start`]).
 #[inline]
-fn tile_links<'a>(mesh: &'a Mesh, saved: &'a [AtomicU64], first: usize) -> (&'a [Link], &'a [AtomicU64]) {
+fn tile_range(start: &[u32], first: usize) -> std::ops::Range<usize> {
     let tile = first / TILE;
-    let range = mesh.link_start[tile] as usize..mesh.link_start[tile + 1] as usize;
-    (&mesh.links[range.clone()], &saved[range])
+    start[tile] as usize..start[tile + 1] as usize
+}
+
+/// Rebuilds the wall populations of the tile of nodes `first..first +
+/// TILE` (before the collision) and returns the mass this added to it.
+#[inline]
+fn walls_before(h: &mut Tile, mesh: &Mesh, walls: &Walls, tau: Real, first: usize) -> Real {
+    let links = tile_range(&mesh.link_start, first);
+    let planes = tile_range(&mesh.plane_start, first);
+    let (plane_links, plane_saved) = (&mesh.plane_links[planes.clone()], &walls.plane_saved[planes.clone()]);
+    rebuild(h, first, &mesh.links[links.clone()], &walls.saved[links])
+        + rebuild_plane(h, first, plane_links, plane_saved, &walls.handed[planes], tau)
+}
+
+/// Saves what the wall links of a tile need at the next step (after the
+/// collision): their own post-collision `f_j`, and the values the tile's
+/// nodes hand to plane links in front of them.
+#[inline]
+fn walls_after(h: &Tile, mesh: &Mesh, walls: &Walls, first: usize) {
+    let links = tile_range(&mesh.link_start, first);
+    save(h, first, &mesh.links[links.clone()], &walls.saved[links]);
+    let planes = tile_range(&mesh.plane_start, first);
+    save(h, first, &mesh.plane_links[planes.clone()], &walls.plane_saved[planes]);
+    hand_over(h, first, &mesh.exports[tile_range(&mesh.export_start, first)], walls.hand);
 }
 
 /// `opposite` as a table, for directions known only at run time (no branches).
@@ -399,6 +460,36 @@ fn rebuild(h: &mut Tile, first: usize, links: &[Link], saved: &[AtomicU64]) -> R
     added
 }
 
+/// [`rebuild`] for the plane links, by [`plane_weights`] with the values
+/// handed over by their nodes behind.
+#[inline]
+fn rebuild_plane(
+    h: &mut Tile,
+    first: usize,
+    links: &[Link],
+    saved: &[AtomicU64],
+    handed: &[AtomicU64],
+    tau: Real,
+) -> Real {
+    let mut added = 0.0;
+    for ((link, saved), handed) in links.iter().zip(saved).zip(handed) {
+        let (l, j) = (link.node as usize - first, usize::from(link.dir));
+        let (a, b, c, d) = (h[j][l], h[OPPOSITE[j]][l], load(saved), load(handed));
+        let w = plane_weights(link.kappa, tau);
+        h[j][l] = w[0] * a + w[1] * b + w[2] * c + w[3] * d;
+        added += h[j][l] - a;
+    }
+    added
+}
+
+/// Hands each plane link the post-collision population of its node behind.
+#[inline]
+fn hand_over(h: &Tile, first: usize, exports: &[Export], hand: &[AtomicU64]) {
+    for e in exports {
+        store(&hand[e.link as usize], h[usize::from(e.dir)][e.node as usize - first]);
+    }
+}
+
 /// Adds `refill` to the rest population of every lane of a tile (see
 /// [`Populations::step`]); the padding lanes are never stored.
 #[inline]
@@ -424,7 +515,7 @@ fn save(h: &Tile, first: usize, links: &[Link], saved: &[AtomicU64]) {
 fn even_block(
     mesh: &Mesh,
     rates: &Rates,
-    saved: &[AtomicU64],
+    walls: &Walls,
     refill: Real,
     block: usize,
     chunk: &mut [AtomicU64; Q * BLOCK],
@@ -439,11 +530,10 @@ fn even_block(
                 h[q][l] = Real::from_bits(*chunk[q * BLOCK + start + l].get_mut());
             }
         }
-        let (tile_links, tile_saved) = tile_links(mesh, saved, first + start);
-        leak += rebuild(&mut h, first + start, tile_links, tile_saved);
+        leak += walls_before(&mut h, mesh, walls, rates.tau, first + start);
         refill_tile(&mut h, refill);
         collide(&mut h, rates);
-        save(&h, first + start, tile_links, tile_saved);
+        walls_after(&h, mesh, walls, first + start);
         let lanes = TILE.min(count - start);
         for q in 0..Q {
             let o = opposite(q);
@@ -464,7 +554,7 @@ fn even_block(
 
 /// An odd step of one block: gather from and scatter to the neighbours.
 /// Returns the mass its wall links added.
-fn odd_block(mesh: &Mesh, rates: &Rates, saved: &[AtomicU64], refill: Real, block: usize, pop: &[AtomicU64]) -> Real {
+fn odd_block(mesh: &Mesh, rates: &Rates, walls: &Walls, refill: Real, block: usize, pop: &[AtomicU64]) -> Real {
     let first = block * BLOCK;
     let mut leak = 0.0;
     let count = BLOCK.min(mesh.fluid - first);
@@ -481,11 +571,10 @@ fn odd_block(mesh: &Mesh, rates: &Rates, saved: &[AtomicU64], refill: Real, bloc
                 h[q][l] = load(&pop[pull[18 * l + q - 1] as usize]);
             }
         }
-        let (tile_links, tile_saved) = tile_links(mesh, saved, first + start);
-        leak += rebuild(&mut h, first + start, tile_links, tile_saved);
+        leak += walls_before(&mut h, mesh, walls, rates.tau, first + start);
         refill_tile(&mut h, refill);
         collide(&mut h, rates);
-        save(&h, first + start, tile_links, tile_saved);
+        walls_after(&h, mesh, walls, first + start);
         for l in 0..lanes {
             store(&pop[own + start + l], h[0][l]);
         }
@@ -553,6 +642,7 @@ mod tests {
             dx,
             periodic: [true; 3],
             extent: [1.0; 3],
+            faces: [0.0; 3],
             spheres: vec![Sphere::new(point(0.5, 0.5, 0.5), radius)],
         };
         mesh(&domain, WallTreatment::Interpolated, 2)

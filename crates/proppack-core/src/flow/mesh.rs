@@ -28,7 +28,8 @@ pub(crate) const fn slot(node: usize, q: usize) -> usize {
     (node / BLOCK) * (Q * BLOCK) + q * BLOCK + node % BLOCK
 }
 
-/// The geometry to mesh: a box `[0, extent]` along each axis, spheres in it
+/// The geometry to mesh: a box `extent` long along each axis (from `faces`
+/// along walled axes, from 0 along periodic ones), spheres in it
 /// (periodic images included, as explicit copies), node spacing and counts.
 #[derive(Debug, Clone)]
 pub(crate) struct Domain {
@@ -41,6 +42,9 @@ pub(crate) struct Domain {
     pub periodic: [bool; 3],
     /// Sides of the box (`n dx` along periodic axes).
     pub extent: [Real; 3],
+    /// Along walled axes, where the walls are: `faces` and `faces + extent`
+    /// (0 and `extent` unless the nodes are centred between them).
+    pub faces: [Real; 3],
     /// The spheres, in the domain's coordinates.
     pub spheres: Vec<Sphere>,
 }
@@ -92,14 +96,31 @@ impl Sphere {
 /// opposite to `j`, the population that went towards the wall: plain
 /// bounce-back), `B = f_i(x - c_i)` (the same population at the fluid node
 /// behind, which streams into `x` as its `f_i`) and `C = f_j(x)`.
+///
+/// Links into a plane wall (the fracture faces, side walls) at `q > 1/2`
+/// are rebuilt by [`plane_weights`] instead, which also needs `D = f_j(x -
+/// c_i)`: the node behind hands it over after each step ([`Export`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Link {
     /// The fluid node.
     pub node: u32,
     /// The direction `j` of the population to rebuild.
     pub dir: u8,
-    /// `kappa`.
+    /// `kappa = (1 - 2q) / (1 + 2q)`.
     pub kappa: Real,
+}
+
+/// A population a node hands over after each step to the plane link whose
+/// node behind it is: its post-collision `f_dir`, the link's `D`
+/// ([`plane_weights`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Export {
+    /// The node behind the link.
+    pub node: u32,
+    /// The direction of the population (the link's `j`).
+    pub dir: u8,
+    /// The link, an index into [`Mesh::plane_links`].
+    pub link: u32,
 }
 
 /// The meshed domain: fluid nodes and their connectivity.
@@ -125,6 +146,14 @@ pub(crate) struct Mesh {
     /// `links[link_start[t]..link_start[t + 1]]` belong to the nodes of tile
     /// `t` (nodes `TILE t..TILE (t + 1)`).
     pub link_start: Vec<u32>,
+    /// The links into plane walls rebuilt by [`plane_weights`], sorted by node.
+    pub plane_links: Vec<Link>,
+    /// `plane_links[plane_start[t]..plane_start[t + 1]]` belong to tile `t`.
+    pub plane_start: Vec<u32>,
+    /// What each plane link needs from its node behind, sorted by that node.
+    pub exports: Vec<Export>,
+    /// `exports[export_start[t]..export_start[t + 1]]` come from tile `t`.
+    pub export_start: Vec<u32>,
 }
 
 impl Mesh {
@@ -216,17 +245,20 @@ impl SphereGrid {
 }
 
 /// The fraction `q` in `(0, 1]` of the link from `p` along `v` at which it
-/// first meets a sphere or a wall plane; 1 when rounding hides the crossing.
-fn wall_distance(domain: &Domain, grid: &SphereGrid, p: Point, v: Point) -> Real {
+/// first meets a sphere or a wall plane (1 when rounding hides the
+/// crossing), and whether what it meets first is a plane.
+fn wall_distance(domain: &Domain, grid: &SphereGrid, p: Point, v: Point) -> (Real, bool) {
     let mut t = 1.0;
+    let mut plane_hit = false;
     for axis in 0..3 {
         if domain.periodic[axis] || v[axis] == 0.0 {
             continue;
         }
-        let plane = if v[axis] > 0.0 { domain.extent[axis] } else { 0.0 };
+        let plane = domain.faces[axis] + if v[axis] > 0.0 { domain.extent[axis] } else { 0.0 };
         let hit = (plane - p[axis]) / v[axis];
         if hit >= 0.0 && hit < t {
             t = hit;
+            plane_hit = true;
         }
     }
     let a = v.length_squared();
@@ -251,9 +283,10 @@ fn wall_distance(domain: &Domain, grid: &SphereGrid, p: Point, v: Point) -> Real
         let hit = cc / (-b + disc.sqrt());
         if hit < t && sphere.clips(p + v * hit) {
             t = hit;
+            plane_hit = false;
         }
     }
-    t.max(0.0)
+    (t.max(0.0), plane_hit)
 }
 
 /// Smallest wall fraction `q` of a link for the central linear
@@ -292,6 +325,42 @@ fn central_weight(q: Real, behind_is_fluid: bool) -> Option<Real> {
     let kappa = (1.0 - 2.0 * q) / (1.0 + 2.0 * q);
     (behind_is_fluid && q >= MIN_CENTRAL_Q && kappa != 0.0).then_some(kappa)
 }
+
+/// The weights of `A, B, C, D` by which a link into a plane wall at `q >=
+/// 1/2` is rebuilt: `f_j(x, t+1) = (1 + kappa) A + kappa (1 + kappa) B -
+/// kappa (3 + kappa) C + kappa D`, with `A = f_i(x)`, `B = f_i(x - c_i)`,
+/// `C = f_j(x)` as in [`central_weight`] and `D = f_j(x - c_i)`, all
+/// post-collision values of the step before, `kappa = (1 - 2q) / (1 + 2q)`.
+///
+/// The central linear interpolation is exact for linear profiles only: a
+/// plane Poiseuille flow between plates off the nodes comes out 1-2 % off
+/// at 8 nodes across. This rule is exact for parabolic ones, at every tau:
+/// its weights are the only ones over these four values for which the
+/// steady TRT solution of plane Poiseuille flow (exactly quadratic in the
+/// nodes' position at Lambda = 3/16) satisfies it when, and only when, the
+/// velocity along the link vanishes at the wall (docs/flow.md, "Plane
+/// walls"). It is a multi-reflection rule in the sense of Ginzburg &
+/// d'Humieres (2003), over the link's two nodes. A linear stability analysis
+/// of the slit (the update's spectral radius) finds it stable for `q >=
+/// 1/2` and unstable below, which is why the nodes are centred between
+/// walled faces (`domain::wall_nodes`), and stable at `tau >=`
+/// [`PLANE_RULE_MIN_TAU`] only; below it the central weights are returned.
+/// On sphere surfaces it is less accurate than the central rule (k of the
+/// simple cubic and BCC arrays 2-6 % high at 12 nodes per d and 0.4-2 % at
+/// 24, where the central rule is within 1 %), so it is used on planes only.
+pub(crate) fn plane_weights(kappa: Real, tau: Real) -> [Real; 4] {
+    if tau >= PLANE_RULE_MIN_TAU {
+        [1.0 + kappa, kappa * (1.0 + kappa), -kappa * (3.0 + kappa), kappa]
+    } else {
+        [1.0, kappa, -kappa, 0.0]
+    }
+}
+
+/// Smallest tau for [`plane_weights`]' own rule: the slit's update has a
+/// spectral radius of 1 + 1e-4 to 1 + 2e-3 at tau = 0.52-0.53 and `q` from
+/// 0.7 to 1 (a mode that grows), and 1 from 0.54 up to 3
+/// (`benches/plane_wall_rule.py stability`).
+pub(crate) const PLANE_RULE_MIN_TAU: Real = 0.55;
 
 impl Domain {
     /// The node at integer offset `d` from node `at`, wrapped along periodic
@@ -404,6 +473,8 @@ pub(crate) fn mesh(domain: &Domain, walls: WallTreatment, axis: usize) -> Mesh {
     let fluid_id = |dense: Option<usize>| dense.map(|d| id[d]).filter(|&i| i != u32::MAX);
     let mut pull = vec![0u32; 18 * fluid];
     let mut links = Vec::new();
+    let mut plane_links = Vec::new();
+    let mut exports = Vec::new();
     let mut wall_links = 0;
     for (node, &dense) in cell.iter().enumerate() {
         let at = domain.node_at(dense as usize);
@@ -420,23 +491,40 @@ pub(crate) fn mesh(domain: &Domain, walls: WallTreatment, axis: usize) -> Mesh {
                 let i = opposite(j);
                 let p = point((at[0] as Real + 0.5) * dx, (at[1] as Real + 0.5) * dx, (at[2] as Real + 0.5) * dx);
                 let v = point(Real::from(C[i][0]), Real::from(C[i][1]), Real::from(C[i][2])) * dx;
-                let q = wall_distance(domain, &grid, p, v);
-                let behind = fluid_id(neighbour(at, C[j])).is_some();
-                if let Some(kappa) = central_weight(q, behind) {
-                    links.push(Link { node: node as u32, dir: j as u8, kappa });
+                let (q, plane) = wall_distance(domain, &grid, p, v);
+                let behind = fluid_id(neighbour(at, C[j]));
+                if let Some(kappa) = central_weight(q, behind.is_some()) {
+                    let link = Link { node: node as u32, dir: j as u8, kappa };
+                    match behind {
+                        Some(behind) if plane && q > 0.5 => {
+                            exports.push(Export { node: behind, dir: j as u8, link: plane_links.len() as u32 });
+                            plane_links.push(link);
+                        }
+                        _ => links.push(link),
+                    }
                 }
             }
         }
     }
     let tiles = fluid.div_ceil(TILE);
-    let mut link_start = vec![0u32; tiles + 1];
-    for link in &links {
-        link_start[link.node as usize / TILE + 1] += 1;
+    exports.sort_by_key(|e| (e.node, e.link));
+    let link_start = tile_starts(links.iter().map(|l| l.node), tiles);
+    let plane_start = tile_starts(plane_links.iter().map(|l| l.node), tiles);
+    let export_start = tile_starts(exports.iter().map(|e| e.node), tiles);
+    Mesh { fluid, closed, cell, pull, wall_links, links, link_start, plane_links, plane_start, exports, export_start }
+}
+
+/// Where the items of each tile start in a list sorted by node, given the
+/// node of each item (and the end, after the last tile).
+fn tile_starts(nodes: impl Iterator<Item = u32>, tiles: usize) -> Vec<u32> {
+    let mut start = vec![0u32; tiles + 1];
+    for node in nodes {
+        start[node as usize / TILE + 1] += 1;
     }
     for t in 0..tiles {
-        link_start[t + 1] += link_start[t];
+        start[t + 1] += start[t];
     }
-    Mesh { fluid, closed, cell, pull, wall_links, links, link_start }
+    start
 }
 
 #[cfg(test)]
@@ -460,6 +548,7 @@ mod tests {
             dx: 1.0 / n as Real,
             periodic: [false, true, true],
             extent: [length_x, 1.0, 1.0],
+            faces: [0.0; 3],
             spheres,
         }
     }
@@ -496,6 +585,7 @@ mod tests {
             dx: 0.25,
             periodic: [false, true, true],
             extent: [1.0, 0.25, 0.25],
+            faces: [0.0; 3],
             spheres: vec![],
         };
         for axis in [1, 2] {
@@ -512,5 +602,48 @@ mod tests {
         assert!(fluid > 0);
         let m = mesh(&domain, WallTreatment::Interpolated, 2);
         assert_eq!((m.fluid, m.closed, m.links.len(), m.pull.len()), (0, fluid, 0, 0));
+    }
+
+    #[test]
+    fn links_into_the_faces_take_the_plane_rule_and_links_into_spheres_the_central_one() {
+        // Walls at x = 0 and 1.5 with the nodes centred between them (a gap
+        // of 18.6 spacings: 18 nodes, both faces at q = 0.8), and a sphere
+        // in the middle, away from the faces.
+        let (nodes, first) = super::super::domain::wall_nodes(18.6, WallTreatment::Interpolated);
+        assert_eq!(nodes, 18);
+        assert!((first - 0.8).abs() < 1e-12, "{first}");
+        let dx = 1.5 / 18.6;
+        let domain = Domain {
+            n: [nodes, 12, 12],
+            dx,
+            periodic: [false, true, true],
+            extent: [1.5, 12.0 * dx, 12.0 * dx],
+            faces: [-(first - 0.5) * dx, 0.0, 0.0],
+            spheres: vec![Sphere::new(point(0.75 - (first - 0.5) * dx, 6.0 * dx, 6.0 * dx), 0.3)],
+        };
+        let m = mesh(&domain, WallTreatment::Interpolated, 2);
+        // Five links of each face node cross its face (one along x, four
+        // diagonals), all at q = 0.8.
+        assert_eq!(m.plane_links.len(), 2 * 5 * 12 * 12);
+        let kappa = (1.0 - 1.6) / (1.0 + 1.6);
+        assert!(m.plane_links.iter().all(|l| (l.kappa - kappa).abs() < 1e-12));
+        assert!(!m.links.is_empty(), "the sphere's links use the central rule");
+        assert!(m.links.iter().all(|l| {
+            let at = domain.node_at(m.cell[l.node as usize] as usize);
+            at[0] > 0 && at[0] < nodes - 1
+        }));
+        // Each plane link gets exactly one value, from its node behind, in its direction.
+        assert_eq!(m.exports.len(), m.plane_links.len());
+        let mut seen = vec![false; m.plane_links.len()];
+        for e in &m.exports {
+            let link = m.plane_links[e.link as usize];
+            let at = domain.node_at(m.cell[link.node as usize] as usize);
+            let (behind, _) = domain.neighbour(at, C[usize::from(link.dir)], 2).unwrap();
+            assert_eq!((m.cell[e.node as usize] as usize, e.dir), (behind, link.dir));
+            assert!(!std::mem::replace(&mut seen[e.link as usize], true));
+        }
+        // Halfway bounce-back has no links to rebuild.
+        let halfway = mesh(&domain, WallTreatment::Halfway, 2);
+        assert!(halfway.links.is_empty() && halfway.plane_links.is_empty() && halfway.exports.is_empty());
     }
 }

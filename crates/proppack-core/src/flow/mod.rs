@@ -641,7 +641,7 @@ fn run(
         width,
         porosity,
         node_porosity,
-        resolution: if setup.diameter > 0.0 { setup.diameter / dx } else { options.resolution },
+        resolution: setup.scale / dx,
         spacing: dx,
         nodes: domain.n,
         fluid_nodes: mesh.fluid,
@@ -794,8 +794,9 @@ fn run(
 fn mesh_bytes(mesh: &Mesh) -> usize {
     mesh.pull.len() * 4
         + mesh.cell.len() * 4
-        + mesh.links.len() * std::mem::size_of::<mesh::Link>()
-        + mesh.link_start.len() * 4
+        + (mesh.links.len() + mesh.plane_links.len()) * std::mem::size_of::<mesh::Link>()
+        + mesh.exports.len() * std::mem::size_of::<mesh::Export>()
+        + (mesh.link_start.len() + mesh.plane_start.len() + mesh.export_start.len()) * 4
 }
 
 /// The relaxation time that reaches the steady state in the fewest steps,

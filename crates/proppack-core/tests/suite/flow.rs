@@ -20,18 +20,18 @@ fn tight(resolution: f64, walls: WallTreatment, tau: f64) -> FlowOptions {
     FlowOptions { resolution, walls, tau: Some(tau), tolerance: 1e-13, max_steps: 400_000, ..FlowOptions::default() }
 }
 
+/// The positions across the slit (x) of the nodes of a result's field.
+fn node_positions(result: &proppack_core::flow::FlowResult) -> Vec<f64> {
+    let field = result.velocity.as_ref().unwrap();
+    (0..field.dims[0]).map(|i| field.origin[0] + (i as f64 + 0.5) * field.spacing).collect()
+}
+
 /// Largest deviation of the nodal profile `u(x_i)` across the slit from the
 /// parabola `x (w - x)`, relative to its peak, after the best-fitting scale.
 fn profile_error(result: &proppack_core::flow::FlowResult, w: f64) -> f64 {
     let field = result.velocity.as_ref().unwrap();
-    let dx = field.spacing;
     let u: Vec<f64> = (0..field.dims[0]).map(|i| field.velocity[i][result.axis.index()]).collect();
-    let exact: Vec<f64> = (0..u.len())
-        .map(|i| {
-            let x = (i as f64 + 0.5) * dx;
-            x * (w - x)
-        })
-        .collect();
+    let exact: Vec<f64> = node_positions(result).iter().map(|x| x * (w - x)).collect();
     let scale = exact.iter().zip(&u).map(|(e, u)| e * u).sum::<f64>() / u.iter().map(|u| u * u).sum::<f64>();
     let peak = exact.iter().copied().fold(0.0, f64::max);
     u.iter().zip(&exact).map(|(u, e)| (u * scale - e).abs() / peak).fold(0.0, f64::max)
@@ -71,31 +71,34 @@ fn slit_along_y_with_interpolated_walls_halfway_between_nodes() {
 }
 
 #[test]
-fn slit_with_plates_off_the_nodes_converges_at_second_order() {
-    // The far plate at a fraction q of the last link; the near one halfway.
-    // Interpolated walls see the true gap; halfway bounce-back sees a gap of
-    // whole nodes. Reference: the midpoint rule of the exact parabola,
-    // w^2/12 + dx^2/24. Measured with CLI at 8 nodes: 0.6 % (q = 0.1) to
-    // 2.8 % (q = 0.9), and 4x less at 16 nodes (second order); halfway
-    // bounce-back is off by 7-17 % at 8 nodes.
-    for q in [0.1, 0.3, 0.7, 0.9] {
-        let mut errors = Vec::new();
-        for nodes in [8.0, 16.0] {
-            let resolution = nodes - 0.5 + q;
-            let dx = 1.0 / resolution;
-            let k_of = |walls| permeability(&slit(1.0, 2.0 * dx), &tight(resolution, walls, 1.0)).unwrap().k.unwrap();
-            let reference = 1.0 / 12.0 + dx * dx / 24.0;
-            let interpolated = (k_of(WallTreatment::Interpolated) / reference - 1.0).abs();
-            let halfway = (k_of(WallTreatment::Halfway) / reference - 1.0).abs();
-            assert!(interpolated < 3.2e-2 * (8.0 / nodes).powi(2), "q {q}, {nodes} nodes: error {interpolated:e}");
-            assert!(
-                halfway > 3.0 * interpolated,
-                "q {q}, {nodes} nodes: halfway {halfway:e}, interpolated {interpolated:e}"
-            );
-            errors.push(interpolated);
+fn slit_with_plates_off_the_nodes_is_exact() {
+    // A gap of 8 + f spacings: the nodes are centred in it, both plates at a
+    // fraction q = (1 + f) / 2 of their links, and the plane-wall rule is
+    // exact for the parabola at every tau: the nodal velocities are the
+    // exact profile, and k is the node mean of it, `(dx / w) sum x (w - x) / 2`
+    // (which tends to w^2/12 as dx^2). The central linear rule was 0.6-2.8 %
+    // off here; halfway bounce-back, which sees a gap of whole nodes, is off
+    // by 1-16 %.
+    for f in [0.1, 0.3, 0.5, 0.7, 0.9, 0.99] {
+        let resolution = 8.0 + f;
+        let dx = 1.0 / resolution;
+        for tau in [0.55, 1.0, 2.0] {
+            let mut options = tight(resolution, WallTreatment::Interpolated, tau);
+            options.keep_velocity = true;
+            let result = permeability(&slit(1.0, 2.0 * dx), &options).unwrap();
+            assert_eq!(result.status, FlowStatus::Converged, "f {f}, tau {tau}");
+            let x = node_positions(&result);
+            assert_eq!(x.len(), 8);
+            assert!((x[0] - 0.5 * (1.0 + f) * dx).abs() < 1e-12 && (1.0 - x[7] - x[0]).abs() < 1e-12, "{x:?}");
+            let exact = dx * x.iter().map(|x| x * (1.0 - x)).sum::<f64>() / 2.0;
+            let k = result.k.unwrap();
+            assert!((k / exact - 1.0).abs() < 1e-9, "f {f}, tau {tau}: k = {k}, relative error {:e}", k / exact - 1.0);
+            let shape = profile_error(&result, 1.0);
+            assert!(shape < 1e-9, "f {f}, tau {tau}: profile off the parabola by {shape:e}");
         }
-        let order = (errors[0] / errors[1]).log2();
-        assert!(order > 1.7, "q {q}: order {order}");
+        let halfway = permeability(&slit(1.0, 2.0 * dx), &tight(resolution, WallTreatment::Halfway, 1.0)).unwrap();
+        let reference = 1.0 / 12.0;
+        assert!((halfway.k.unwrap() / reference - 1.0).abs() > 3e-3, "f {f}: halfway {:?}", halfway.k);
     }
 }
 
@@ -192,6 +195,16 @@ fn results_are_bitwise_identical_for_any_thread_count() {
     // of the kernel, so the threads split the steps and the sums (one cell
     // would be a single block).
     let pack = unit_cell(Form::Bcc, &CellOptions { diameter: 1.0, solid_fraction: Some(0.3), cells: [2; 3] }).unwrap();
+    let run = |threads| {
+        permeability(&pack, &FlowOptions { resolution: 6.0, threads: Some(threads), ..FlowOptions::default() }).unwrap()
+    };
+    let (one, three) = (run(1), run(3));
+    assert!(one.fluid_nodes > 3 * 1024, "{} fluid nodes", one.fluid_nodes);
+    assert_eq!(one.steps, three.steps);
+    assert_eq!(one.k.unwrap().to_bits(), three.k.unwrap().to_bits());
+    // A walled pack: sphere links, and plane links whose nodes behind hand
+    // values over between the threads' blocks.
+    let pack = simulate(&Scene::new(3.0, 3.0, 7.0, 1.0), &Options::with_seed(1)).unwrap();
     let run = |threads| {
         permeability(&pack, &FlowOptions { resolution: 6.0, threads: Some(threads), ..FlowOptions::default() }).unwrap()
     };
@@ -319,20 +332,22 @@ fn units_of_the_result() {
 
 #[test]
 fn richardson_estimate_from_two_resolutions() {
-    // A slit with the far plate off the nodes converges at second order (the
-    // walls and the node average alike), so the extrapolation of 16 and
-    // 16/1.5 nodes across lands closer to the exact w^2/12 than the fine run
-    // (measured: 0.25 % against 0.36 %; not by the full factor, since the
-    // plate's offset q changes with the spacing), and the error estimate is
-    // the fine run's distance to it.
-    // (On sphere arrays the error also oscillates with the resolution, and
-    // the estimate is only an indication: BENCHMARKS.md.)
-    let e = permeability_extrapolated(&slit(1.0, 0.7), &FlowOptions { resolution: 16.0, ..FlowOptions::default() })
-        .unwrap();
+    // A slit with halfway walls on the node boundaries at both resolutions
+    // (16 and 11 nodes across a gap of 1, in a box of side 1) has k = w^2/12
+    // + dx^2/24 exactly: an error of pure second order, which the
+    // extrapolation removes, so it lands on w^2/12, and the error estimate is
+    // the fine run's distance to it. (Interpolated walls make the slit's
+    // nodal velocities exact, and what is left, the node mean's offset,
+    // changes with where the nodes fall: no clean order. On sphere arrays the
+    // error also oscillates with the resolution, and the estimate is only an
+    // indication: BENCHMARKS.md.)
+    let options = FlowOptions { resolution: 16.0, tolerance: 1e-12, ..tight(16.0, WallTreatment::Halfway, 1.0) };
+    let e = permeability_extrapolated(&slit(1.0, 1.0), &options).unwrap();
     let (fine, k) = (e.fine.k.unwrap(), e.k.unwrap());
     let exact = 1.0 / 12.0;
-    assert!((e.coarse.resolution / e.fine.resolution - 2.0 / 3.0).abs() < 0.05, "{}", e.coarse.resolution);
-    assert!((k / exact - 1.0).abs() < 0.8 * (fine / exact - 1.0).abs(), "fine {fine}, extrapolated {k}");
+    assert_eq!((e.fine.nodes[0], e.coarse.nodes[0]), (16, 11));
+    assert!((fine / (exact + 1.0 / (24.0 * 256.0)) - 1.0).abs() < 1e-9, "fine {fine}");
+    assert!((k / exact - 1.0).abs() < 1e-9, "fine {fine}, extrapolated {k}");
     assert!((e.relative_error.unwrap() - (fine - k).abs() / k).abs() < 1e-15);
     let low = permeability_extrapolated(&slit(1.0, 0.7), &FlowOptions { resolution: 5.0, ..FlowOptions::default() });
     assert!(low.unwrap_err().to_string().contains("at least 6 nodes per diameter"));
