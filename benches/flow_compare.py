@@ -219,7 +219,9 @@ def run_worker(py: Path, flag: str, jobs: List[Dict[str, Any]], workdir: Path, t
 def node_coordinates(axis_kind: str, n: int, dx: float, window: Tuple[float, float]) -> np.ndarray:
     """Coordinates (in the pack) of the nodes along axis ``a`` that are tested against the spheres.
 
-    Periodic and walled axes: ``(i + 1/2) dx``; a mirrored axis: the first
+    Periodic and walled axes: ``(i + 1/2) dx`` (along walled axes, the
+    lattice of halfway bounce-back, which lbmpy runs; interpolated walls
+    centre the nodes between the faces instead); a mirrored axis: the first
     half ``lo + (i + 1/2) dx`` (the second half is its mirror image).
     """
     if axis_kind == "mirror":
@@ -750,7 +752,10 @@ def case_random(args: argparse.Namespace, tools: Dict[str, Optional[Path]], work
                 nodes.append(2 * max(1, math.floor((window_hi(pack, a, d) - 2.0 * d) / dx)))
         win = [[0.0, pack.box[a]] if kinds[a] == "walls" else [2.0 * d, 2.0 * d + nodes[a] // 2 * dx] for a in range(3)]
         solid = node_image(pack, axis, nodes, dx, win)
-        for run in rows["proppack interpolated"] + rows["proppack halfway"]:
+        # The image is halfway bounce-back's lattice; interpolated walls
+        # centre their nodes between the walled faces (docs/flow.md, "Plane
+        # walls"), so only the halfway runs are checked against it.
+        for run in rows["proppack halfway"]:
             if run["nodes"] == nodes:
                 if run["fluid_nodes"] != int((~solid).sum()):
                     raise RuntimeError(f"node image {nodes}: {(~solid).sum()} fluid nodes, proppack {run['fluid_nodes']}")

@@ -128,17 +128,18 @@ def stability():
         "central (CLI)": lambda kap: [1, kap, -kap, 0],
         "plane rule": lambda kap: [1 + kap, kap * (1 + kap), -kap * (3 + kap), kap],
     }
-    qs = [0.02, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0]
-    taus = [0.51, 0.55, 1.0, 1.5, 2.0, 3.0]
-    print("spectral radius - 1, largest over tau in", taus)
-    print("q:", " ".join(f"{q:>8}" for q in qs))
+    qs = [0.02, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.99]
+    taus = [0.51, 0.52, 0.53, 0.54, 0.55, 0.6, 1.0, 1.5, 2.0, 3.0]
+    print("spectral radius - 1 of the update of a slit of 8 nodes (modes uniform along the walls)")
     for name, rule in rules.items():
-        row = []
-        for q in qs:
-            kap = (1 - 2 * q) / (1 + 2 * q)
-            row.append(max(radius(rule(kap), tau) for tau in taus) - 1.0)
-        print(name + ":", " ".join(f"{r:+8.1e}" for r in row))
-
+        print(f"\n{name}\n| tau | " + " | ".join(f"q = {q}" for q in qs) + " |")
+        print("| --- " * (len(qs) + 1) + "|")
+        for tau in taus:
+            row = []
+            for q in qs:
+                kap = (1 - 2 * q) / (1 + 2 * q)
+                row.append(radius(rule(kap), tau) - 1.0)
+            print(f"| {tau} | " + " | ".join(f"{r:+.1e}" for r in row) + " |")
 
 if __name__ == "__main__":
     {"derive": derive, "stability": stability}[sys.argv[1] if len(sys.argv) > 1 else "stability"]()

@@ -67,7 +67,9 @@ pub(super) fn window_permeability(
     let p_in = 0.5 * (mean(0) + mean(1));
     let p_out = 0.5 * (mean(2) + mean(3));
     let length = layers.len() as Real;
-    let section: Real = (0..3).filter(|&a| a != axis).map(|a| n[a] as Real).product();
+    // The true cross-section in spacings (along a walled axis the gap need
+    // not hold a whole number of nodes), as for the main k.
+    let section: Real = (0..3).filter(|&a| a != axis).map(|a| domain.extent[a] / domain.dx).product();
     let superficial = flow / (length * section);
     nu * superficial / (collision.force[axis] + (p_in - p_out) / length)
 }

@@ -226,6 +226,10 @@ pub(crate) fn wall_nodes(gap: Real, walls: WallTreatment) -> (usize, Real) {
     match walls {
         WallTreatment::Halfway => (((gap - 0.5).ceil() as usize).max(1), 0.5),
         WallTreatment::Interpolated => {
+            // A gap meant to be whole (0.1 / (0.1 / 11) = 10.999999999999998)
+            // is whole: its walls sit halfway, not a node's width apart.
+            let whole = gap.round();
+            let gap = if (gap - whole).abs() <= 1e-9 * whole { whole } else { gap };
             let nodes = (gap.floor() as usize).max(1);
             (nodes, 0.5 * (gap - nodes as Real + 1.0))
         }
@@ -251,4 +255,27 @@ fn spacing(bounds: &[Bound; 3], size: [Real; 3], axis: usize, wanted: Real) -> R
         }
     }
     Ok(dx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nodes_between_walls() {
+        // Halfway: the gap rounded to whole nodes, the first half a spacing in.
+        assert_eq!(wall_nodes(8.4, WallTreatment::Halfway), (8, 0.5));
+        assert_eq!(wall_nodes(8.6, WallTreatment::Halfway), (9, 0.5));
+        // Interpolated: centred, both faces at q = (1 + frac) / 2.
+        let (n, first) = wall_nodes(8.6, WallTreatment::Interpolated);
+        assert_eq!(n, 8);
+        assert!((first - 0.8).abs() < 1e-12);
+        assert_eq!(wall_nodes(8.0, WallTreatment::Interpolated), (8, 0.5));
+        // A whole gap that rounding put a hair below is whole.
+        let gap = 0.1 / (0.1 / 11.0);
+        assert!(gap < 11.0);
+        assert_eq!(wall_nodes(gap, WallTreatment::Interpolated), (11, 0.5));
+        // A gap under one spacing still holds a node.
+        assert_eq!(wall_nodes(0.6, WallTreatment::Interpolated).0, 1);
+    }
 }

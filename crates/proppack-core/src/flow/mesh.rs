@@ -38,7 +38,7 @@ pub(crate) struct Domain {
     /// Node spacing.
     pub dx: Real,
     /// Axes that wrap around; along the others the box ends at no-slip walls
-    /// `0` and `extent`.
+    /// `faces` and `faces + extent`.
     pub periodic: [bool; 3],
     /// Sides of the box (`n dx` along periodic axes).
     pub extent: [Real; 3],
@@ -255,9 +255,11 @@ fn wall_distance(domain: &Domain, grid: &SphereGrid, p: Point, v: Point) -> (Rea
             continue;
         }
         let plane = domain.faces[axis] + if v[axis] > 0.0 { domain.extent[axis] } else { 0.0 };
+        // A link that leaves the box meets its face, even where rounding
+        // puts the crossing a hair beyond the link's end.
         let hit = (plane - p[axis]) / v[axis];
-        if hit >= 0.0 && hit < t {
-            t = hit;
+        if hit >= 0.0 && hit < t + 1e-9 {
+            t = hit.min(1.0);
             plane_hit = true;
         }
     }
@@ -346,8 +348,8 @@ fn central_weight(q: Real, behind_is_fluid: bool) -> Option<Real> {
 /// walled faces (`domain::wall_nodes`), and stable at `tau >=`
 /// [`PLANE_RULE_MIN_TAU`] only; below it the central weights are returned.
 /// On sphere surfaces it is less accurate than the central rule (k of the
-/// simple cubic and BCC arrays 2-6 % high at 12 nodes per d and 0.4-2 % at
-/// 24, where the central rule is within 1 %), so it is used on planes only.
+/// simple cubic and BCC arrays 2-6 % high at 12 nodes per d and 0.5-2 % at
+/// 24, where the central rule is within 1.1 %), so it is used on planes only.
 pub(crate) fn plane_weights(kappa: Real, tau: Real) -> [Real; 4] {
     if tau >= PLANE_RULE_MIN_TAU {
         [1.0 + kappa, kappa * (1.0 + kappa), -kappa * (3.0 + kappa), kappa]
@@ -356,10 +358,10 @@ pub(crate) fn plane_weights(kappa: Real, tau: Real) -> [Real; 4] {
     }
 }
 
-/// Smallest tau for [`plane_weights`]' own rule: the slit's update has a
-/// spectral radius of 1 + 1e-4 to 1 + 2e-3 at tau = 0.52-0.53 and `q` from
-/// 0.7 to 1 (a mode that grows), and 1 from 0.54 up to 3
-/// (`benches/plane_wall_rule.py stability`).
+/// Smallest tau for [`plane_weights`]' own rule: the update of a slit of 8
+/// nodes (modes uniform along the walls) has a spectral radius of up to
+/// 1 + 1.1e-3 at tau = 0.51-0.53 and `q` from 0.7 to 1 (a mode that grows),
+/// and 1 from 0.54 up to 3 (`benches/plane_wall_rule.py stability`).
 pub(crate) const PLANE_RULE_MIN_TAU: Real = 0.55;
 
 impl Domain {

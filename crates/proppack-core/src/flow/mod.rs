@@ -17,7 +17,10 @@
 //! cut link to the sphere surface or wall plane (computed from the spheres,
 //! periodic and mirror images included, never from voxels) in the central
 //! linear interpolation (CLI) of Ginzburg & d'Humieres (2003, Phys. Rev. E
-//! 68, 066614), second order in the wall position; links without a fluid
+//! 68, 066614), second order in the wall position; plane walls (fracture
+//! faces, side walls) use a rule over the same two nodes that is exact for
+//! parabolic profiles, with the nodes centred between them so that it is
+//! stable (docs/flow.md, "Plane walls"); links without a fluid
 //! node behind (gaps one node wide) and links with `q < 0.02` bounce back
 //! (docs/flow.md, "Walls almost on a node"). Interpolated walls do not
 //! conserve mass; each step puts back what they added or removed in the
@@ -76,8 +79,10 @@ use mesh::Mesh;
 pub enum WallTreatment {
     /// Halfway bounce-back on the voxel image: first order in the wall position.
     Halfway,
-    /// Linear interpolated bounce-back with the exact wall distance of each
-    /// cut link: second order.
+    /// Interpolated bounce-back with the exact wall distance of each cut
+    /// link: the central linear rule on spheres (second order), a rule
+    /// exact for parabolic profiles on plane walls, between which the nodes
+    /// are centred.
     #[default]
     Interpolated,
 }
@@ -181,7 +186,9 @@ pub const DEFAULT_MAX_STEPS: usize = 200_000;
 pub const DEFAULT_NODE_LIMIT: usize = 50_000_000;
 /// Bytes per fluid node: one population array (in-place streaming), the
 /// streaming table, the node index. Each interpolated wall link adds 24
-/// more (about 20 per fluid node at 12 nodes per diameter).
+/// more (about 20 per fluid node at 12 nodes per diameter), a link into a
+/// plane wall 52 (its value from the node behind, double-buffered, and
+/// the hand-over entry), and the per-tile indices about 1.
 pub const BYTES_PER_FLUID_NODE: usize = Q * 8 + 18 * 4 + 4;
 /// Steps between two looks at the mean flow (convergence, progress, Ctrl-C).
 const CHECK_INTERVAL: usize = 50;
@@ -372,7 +379,8 @@ pub struct FlowResult {
     pub porosity: Real,
     /// Fraction of lattice nodes that are fluid.
     pub node_porosity: Real,
-    /// Lattice nodes per Sauter mean diameter actually used.
+    /// Lattice nodes per Sauter mean diameter actually used (for a pack
+    /// without spheres, per the narrowest walled gap, else the smallest side).
     pub resolution: Real,
     /// Node spacing, in the pack's unit.
     pub spacing: Real,

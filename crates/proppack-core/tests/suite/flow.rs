@@ -100,6 +100,18 @@ fn slit_with_plates_off_the_nodes_is_exact() {
         let reference = 1.0 / 12.0;
         assert!((halfway.k.unwrap() / reference - 1.0).abs() > 3e-3, "f {f}: halfway {:?}", halfway.k);
     }
+    // A gap meant to be whole that rounding puts a hair below it (0.1 /
+    // (0.1 / 11) = 10.999999999999998) holds 11 nodes with the plates
+    // halfway, and is exact too.
+    let gap = 0.1;
+    let mut options = tight(11.0, WallTreatment::Interpolated, 1.0);
+    options.keep_velocity = true;
+    let result = permeability(&slit(gap, 2.0 * gap / 11.0), &options).unwrap();
+    assert_eq!(result.nodes[0], 11);
+    let x = node_positions(&result);
+    assert!((x[0] - 0.5 * result.spacing).abs() < 1e-15, "{x:?}");
+    let exact = result.spacing * x.iter().map(|x| x * (gap - x)).sum::<f64>() / (2.0 * gap);
+    assert!((result.k.unwrap() / exact - 1.0).abs() < 1e-9, "k = {:?}, exact {exact}", result.k);
 }
 
 #[test]
@@ -442,6 +454,20 @@ fn slit_with_buffers_along_the_flow_is_still_plane_poiseuille() {
         // 16 window layers, mirrored (32) or with 2 gaps of buffer on each side (16 + 2 * 16).
         let along = if sample == Sample::Mirror { 32 } else { 48 };
         assert_eq!(result.nodes, [8, 2, along], "{sample:?}");
+    }
+    // Interpolated walls with a gap of 8.3 spacings: 8 nodes centred in it,
+    // the first 0.65 dx from the face; both samples give the node mean of
+    // the exact parabola over the true gap.
+    let mut pack = Packing::from_arrays(Fracture::new(1.0, 2.0 / 8.3, 2.0), vec![], vec![]).unwrap();
+    pack.periodic = Periodic([false, true, false]);
+    for sample in Sample::ALL {
+        let options = FlowOptions { sample, ..tight(8.3, WallTreatment::Interpolated, 1.0) };
+        let result = permeability(&pack, &options).unwrap();
+        let dx = result.spacing;
+        assert!((dx - 1.0 / 8.3).abs() < 1e-15 && result.nodes[0] == 8, "{sample:?}: {dx} {:?}", result.nodes);
+        let exact: f64 = (0..8).map(|i| (0.65 + i as f64) * dx).map(|x| x * (1.0 - x) / 2.0).sum::<f64>() * dx;
+        let k = result.k.unwrap();
+        assert!((k / exact - 1.0).abs() < 1e-9, "{sample:?}: k = {k}, relative error {:e}", k / exact - 1.0);
     }
 }
 
