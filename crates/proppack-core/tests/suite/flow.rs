@@ -465,7 +465,7 @@ fn slit_with_buffers_along_the_flow_is_still_plane_poiseuille() {
         let result = permeability(&pack, &options).unwrap();
         let dx = result.spacing;
         assert!((dx - 1.0 / 8.3).abs() < 1e-15 && result.nodes[0] == 8, "{sample:?}: {dx} {:?}", result.nodes);
-        let exact: f64 = (0..8).map(|i| (0.65 + i as f64) * dx).map(|x| x * (1.0 - x) / 2.0).sum::<f64>() * dx;
+        let exact: f64 = (0..8).map(|i| (0.65 + f64::from(i)) * dx).map(|x| x * (1.0 - x) / 2.0).sum::<f64>() * dx;
         let k = result.k.unwrap();
         assert!((k / exact - 1.0).abs() < 1e-9, "{sample:?}: k = {k}, relative error {:e}", k / exact - 1.0);
     }
