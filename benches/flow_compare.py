@@ -88,7 +88,8 @@ def halfway_twin(pack: Any, axis: int, resolution: float, threads: int, image: n
     """proppack's halfway walls for the same-voxel check, converged to ``CHECK_TOLERANCE``.
 
     Checks proppack's lattice against ``image`` (the voxels lbmpy gets) cell by cell: a solid node
-    is one whose velocity (``velocity=True``) is exactly zero. ``k_d2`` is the mean of ``k`` at the
+    is one whose velocity (``velocity=True``) is exactly zero, and so is a node of a closed pocket,
+    which proppack leaves out (their count must be the result's ``closed_nodes``). ``k_d2`` is the mean of ``k`` at the
     converged step and one step later (a second run, which follows the same trajectory bit for bit,
     stopped one step after it), as lbmpy's: a fluid node whose every link with a component along
     the flow ends in a wall keeps an undamped period-2 oscillation of its flow component, whose
@@ -97,27 +98,37 @@ def halfway_twin(pack: Any, axis: int, resolution: float, threads: int, image: n
     """
     import proppack
 
-    common = dict(axis="xyz"[axis], resolution=resolution, boundary="halfway", threads=threads)
+    common = dict(axis="xyz"[axis], resolution=resolution, boundary="halfway", tau=TAU, threads=threads)
     last = proppack.permeability(pack, tolerance=CHECK_TOLERANCE, velocity=True, **common)
     if not last.converged:
         raise RuntimeError(f"proppack halfway at {resolution:g} nodes per d: {last.status} at {CHECK_TOLERANCE:g}")
     lattice = np.all(np.asarray(last.velocity) == 0.0, axis=-1)
-    if lattice.shape != image.shape or bool((lattice != image).any()):
-        differ = int((lattice != image).sum()) if lattice.shape == image.shape else "all"
-        raise RuntimeError(f"node image {image.shape} and proppack's lattice {lattice.shape}: {differ} cells differ")
+    if lattice.shape != image.shape:
+        raise RuntimeError(f"node image {image.shape} and proppack's lattice {lattice.shape} differ in shape")
+    # proppack leaves closed pockets out of the run (their fluid is at rest,
+    # velocity zero); lbmpy runs them, and they carry no flow there either.
+    solid_only_in_proppack = int((lattice & ~image).sum())
+    fluid_only_in_proppack = int((~lattice & image).sum())
+    if fluid_only_in_proppack or solid_only_in_proppack != last.closed_nodes:
+        raise RuntimeError(
+            f"node image {image.shape} and proppack's lattice: {fluid_only_in_proppack} cells fluid only in "
+            f"proppack, {solid_only_in_proppack} at rest only in proppack against {last.closed_nodes} in closed pockets"
+        )
     # A tolerance no sum meets: the run stops at the step cap, one step after `last`.
     after = proppack.permeability(pack, tolerance=1e-300, max_steps=last.steps + 1, **common)
     if after.steps != last.steps + 1:
         raise RuntimeError(f"proppack's second halfway run stopped at step {after.steps}, not {last.steps + 1}")
     d2 = (2.0 * float(np.max(pack.radii))) ** 2
     mean = 0.5 * (last.k_last + after.k_last)
-    return {
+    twin = {
         "tolerance": CHECK_TOLERANCE,
         "steps": last.steps,
         "k_d2": mean / d2,
         "reported_vs_mean": last.k_last / mean - 1.0,
         "cells_compared": int(image.size),
+        "closed_nodes": int(last.closed_nodes),
     }
+    return twin, lattice & ~image
 
 
 def same_voxel_checks(rows: Dict[str, List[Dict[str, Any]]], label: Any) -> List[str]:
@@ -140,16 +151,28 @@ def same_voxel_checks(rows: Dict[str, List[Dict[str, Any]]], label: Any) -> List
 
 
 def attach_twins(
-    pack: Any, axis: int, rows: Dict[str, List[Dict[str, Any]]], jobs: List[Dict[str, Any]], images: Dict, threads: int
+    pack: Any,
+    axis: int,
+    rows: Dict[str, List[Dict[str, Any]]],
+    jobs: List[Dict[str, Any]],
+    images: Dict,
+    threads: int,
+    kinds: List[str],
 ) -> None:
     """For each proppack halfway row with an lbmpy job on the same lattice: the converged
-    twin run (``halfway_twin``) on the row, and the check tolerance on the job."""
+    twin run (``halfway_twin``) on the row, and the check tolerance on the job. Closed pockets,
+    which proppack leaves out, become solid in that job's image, so that both codes run the same
+    fluid nodes (a pocket's fluid is at rest, up to a small spurious flow in lbmpy's run: +4.4e-7 of
+    k on the smoke pack, with 104 pocket nodes of 688)."""
     for pp in rows["proppack halfway"]:
         for job in jobs:
             if job["nodes"] == pp["nodes"]:
                 image = images[tuple(job["nodes"])]
-                pp["twin"] = halfway_twin(pack, axis, pp["requested_resolution"], threads, image)
+                pp["twin"], pockets = halfway_twin(pack, axis, pp["requested_resolution"], threads, image)
                 job["check_tolerance"] = CHECK_TOLERANCE
+                if pockets.any():
+                    np.save(job["image"], lbmpy_domain(image | pockets, kinds))
+                    job["closed_pockets_solid"] = int(pockets.sum())
 
 
 def zick_homsy_k() -> float:
@@ -685,7 +708,7 @@ def case_sc(args: argparse.Namespace, tools: Dict[str, Optional[Path]], workdir:
         job.update({"resolution": d_nodes, "requested_resolution": r, "nodes": [n, n, n]})
         jobs.append(job)
     if tools.get("lbmpy") and jobs:
-        attach_twins(cell, 2, rows, jobs, images, args.threads)
+        attach_twins(cell, 2, rows, jobs, images, args.threads, kinds)
         for job, res in zip(jobs, run_worker(tools["lbmpy"], "--lbmpy-worker", jobs, workdir, "lbmpy-sc", args.threads)):
             rows["lbmpy"].append(lbmpy_row(job, res, args.threads))
     # PoreSpy + OpenPNM on 3 x 3 x 3 cells of the same voxels, shifted by half a cell so that the
@@ -769,7 +792,7 @@ def case_random(args: argparse.Namespace, tools: Dict[str, Optional[Path]], work
             job = lbmpy_job(f"random-{r:g}", solid, kinds, axis, volume, r, workdir)
             job.update({"resolution": r, "requested_resolution": r, "nodes": nodes})
             jobs.append(job)
-        attach_twins(pack, axis, rows, jobs, {tuple(v[1]): v[0] for v in images.values()}, args.threads)
+        attach_twins(pack, axis, rows, jobs, {tuple(v[1]): v[0] for v in images.values()}, args.threads, kinds)
         for job, res in zip(jobs, run_worker(tools["lbmpy"], "--lbmpy-worker", jobs, workdir, "lbmpy-rnd", args.threads)):
             rows["lbmpy"].append(lbmpy_row(job, res, args.threads))
     if tools.get("pnm"):

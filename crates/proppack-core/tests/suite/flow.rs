@@ -203,27 +203,22 @@ fn a_touching_bcc_cell_converges_at_a_tight_tolerance() {
 
 #[test]
 fn results_are_bitwise_identical_for_any_thread_count() {
-    // 2 x 2 x 2 BCC cells at 6 nodes per d: 4,080 fluid nodes, four blocks
-    // of the kernel, so the threads split the steps and the sums (one cell
-    // would be a single block).
-    let pack = unit_cell(Form::Bcc, &CellOptions { diameter: 1.0, solid_fraction: Some(0.3), cells: [2; 3] }).unwrap();
-    let run = |threads| {
-        permeability(&pack, &FlowOptions { resolution: 6.0, threads: Some(threads), ..FlowOptions::default() }).unwrap()
-    };
-    let (one, three) = (run(1), run(3));
-    assert!(one.fluid_nodes > 3 * 1024, "{} fluid nodes", one.fluid_nodes);
-    assert_eq!(one.steps, three.steps);
-    assert_eq!(one.k.unwrap().to_bits(), three.k.unwrap().to_bits());
-    // A walled pack: sphere links, and plane links whose nodes behind hand
-    // values over between the threads' blocks.
-    let pack = simulate(&Scene::new(3.0, 3.0, 7.0, 1.0), &Options::with_seed(1)).unwrap();
-    let run = |threads| {
-        permeability(&pack, &FlowOptions { resolution: 6.0, threads: Some(threads), ..FlowOptions::default() }).unwrap()
-    };
-    let (one, three) = (run(1), run(3));
-    assert!(one.fluid_nodes > 3 * 1024, "{} fluid nodes", one.fluid_nodes);
-    assert_eq!(one.steps, three.steps);
-    assert_eq!(one.k.unwrap().to_bits(), three.k.unwrap().to_bits());
+    // Each lattice has more than three blocks of the kernel (1,024 nodes), so
+    // the threads split the steps and the sums: 2 x 2 x 2 BCC cells (4,080
+    // fluid nodes; one cell would be a single block), and a walled pack,
+    // whose plane links get values handed over across the threads' blocks.
+    let cells = unit_cell(Form::Bcc, &CellOptions { diameter: 1.0, solid_fraction: Some(0.3), cells: [2; 3] }).unwrap();
+    let walled = simulate(&Scene::new(3.0, 3.0, 7.0, 1.0), &Options::with_seed(1)).unwrap();
+    for pack in [cells, walled] {
+        let run = |threads| {
+            let options = FlowOptions { resolution: 6.0, threads: Some(threads), ..FlowOptions::default() };
+            permeability(&pack, &options).unwrap()
+        };
+        let (one, three) = (run(1), run(3));
+        assert!(one.fluid_nodes > 3 * 1024, "{} fluid nodes", one.fluid_nodes);
+        assert_eq!(one.steps, three.steps);
+        assert_eq!(one.k.unwrap().to_bits(), three.k.unwrap().to_bits());
+    }
 }
 
 #[test]
