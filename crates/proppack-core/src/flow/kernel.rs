@@ -628,7 +628,7 @@ pub(crate) fn velocities(mesh: &Mesh, k: &Collision, state: &Populations) -> Vec
 mod tests {
     use super::*;
     use crate::flow::WallTreatment;
-    use crate::flow::mesh::{Domain, Sphere, mesh};
+    use crate::flow::mesh::{Domain, Sphere, mesh, slot};
     use crate::math::point;
 
     /// A periodic cube of 12 nodes with one sphere at its centre (simple
@@ -646,6 +646,74 @@ mod tests {
             spheres: vec![Sphere::new(point(0.5, 0.5, 0.5), radius)],
         };
         mesh(&domain, WallTreatment::Interpolated, 2)
+    }
+
+    /// A duct along z (3 nodes, periodic) between walls on x and on y off
+    /// the nodes, centred as the solver centres them: both faces of an axis
+    /// at the fraction `q[axis]` of their links. Its edge nodes have links
+    /// into two faces and diagonal links that meet a face past a corner.
+    fn duct(q: [Real; 2]) -> Mesh {
+        let n = [4, 5];
+        let gap = |axis: usize| n[axis] as Real - 1.0 + 2.0 * q[axis];
+        let domain = Domain {
+            n: [n[0], n[1], 3],
+            dx: 1.0,
+            periodic: [false, false, true],
+            extent: [gap(0), gap(1), 3.0],
+            faces: [0.5 - q[0], 0.5 - q[1], 0.0],
+            spheres: vec![],
+        };
+        mesh(&domain, WallTreatment::Interpolated, 2)
+    }
+
+    /// Squared distance of the state from fluid at rest at its mean density:
+    /// what is left of every mode but the conserved mass.
+    fn departure(mesh: &Mesh, state: &Populations) -> Real {
+        let mean = state.mass(mesh) / mesh.fluid as Real;
+        (0..mesh.fluid)
+            .map(|node| state.node(mesh, node).iter().zip(W).map(|(h, w)| (h - w * mean).powi(2)).sum::<Real>())
+            .sum()
+    }
+
+    #[test]
+    fn plane_walls_in_the_corners_of_a_duct_grow_no_mode() {
+        // The stability analysis of the plane rule (benches/plane_wall_rule.py)
+        // is of a slit; here the real update of a duct, where two walled faces
+        // meet, runs from random populations without force: every mode but
+        // the mass must decay (the second look may sit at round-off). With
+        // the rule let down to tau = 0.51 (`PLANE_RULE_MIN_TAU` = 0.5) the
+        // departure grew between the two looks in every one of these ducts,
+        // up to 900 times, and at 0.52 by 3.4 times in the second (there the
+        // solver uses CLI, run here too).
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for q in [[0.55, 0.95], [0.95, 0.6], [0.5, 0.85]] {
+            let mesh = duct(q);
+            assert_eq!(mesh.fluid, 4 * 5 * 3);
+            let plane_weighted = mesh.plane_links.len();
+            assert!(plane_weighted > 0 && mesh.links.is_empty(), "every link of the duct is a plane link: {q:?}");
+            for tau in [0.52, 0.55, 0.8, 2.0] {
+                let collision = Collision::trt(tau, [0.0; 3]);
+                let mut state = Populations::new(&mesh);
+                for node in 0..mesh.fluid {
+                    for dir in 0..Q {
+                        store(&state.pop[slot(node, dir)], 1e-6 * rng.random_range(-1.0..1.0));
+                    }
+                }
+                let start = departure(&mesh, &state);
+                let mut looks = Vec::new();
+                for step in 1..=1600 {
+                    state.step(&mesh, &collision);
+                    if step % 800 == 0 {
+                        looks.push(departure(&mesh, &state));
+                    }
+                }
+                assert!(
+                    looks[0] < 1e-2 * start && looks[1] <= looks[0].max(1e-20 * start),
+                    "q = {q:?}, tau = {tau}: departure {start:e} at the start, {looks:?} after 800 and 1600 steps"
+                );
+            }
+        }
     }
 
     #[test]
