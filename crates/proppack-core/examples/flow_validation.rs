@@ -18,7 +18,8 @@
 //! (the default scene, one thread; `threads=N` for N; `tau=X`, `tolerance=X` for both
 //! default-scene tables), `default-slab [RES...]` (the same scene
 //! in a 5 d window at 6-24 nodes per d: the resolution study), `convergence` (the error of stopping at
-//! each tolerance, against runs converged to 1e-8). No argument: all but
+//! each tolerance, against runs converged to 1e-8; `convergence fracture`: its random-fracture rows
+//! only). No argument: all but
 //! `default`, `samples`, `anisotropy`, `convergence` and `tau-steps` (the long ones).
 
 use std::fmt::Write as _;
@@ -510,7 +511,7 @@ fn default_scene(resolutions: &[f64], base: &FlowOptions) {
 /// The error of stopping at each tolerance against the same run converged
 /// to 1e-8 (k of the last check if 1e-8 is not met within 40,000 steps), one
 /// thread: what the default tolerance is chosen from.
-fn convergence() {
+fn convergence(cells: bool) {
     const TOLERANCES: [f64; 5] = [1e-4, 3e-5, 1e-5, 3e-6, 1e-6];
     println!("\n### Convergence in time: steps and k/k(1e-8) - 1 when stopped at each tolerance\n");
     println!("| case | nodes per d | walls | steps to 1e-8 | 1e-4 | 3e-5 | 1e-5 | 3e-6 | 1e-6 |");
@@ -531,7 +532,8 @@ fn convergence() {
         }
         println!("{line}|");
     };
-    for resolution in [8.0, 16.0, 24.0] {
+    let resolutions: &[f64] = if cells { &[8.0, 16.0, 24.0] } else { &[] };
+    for &resolution in resolutions {
         for walls in TREATMENTS {
             row("SC c = 0.216", &cell(Form::Cubic, 0.216, 1), resolution, walls);
             row("SC c = 0.125", &cell(Form::Cubic, 0.125, 1), resolution, walls);
@@ -605,7 +607,7 @@ fn main() {
         anisotropy(if runs.is_empty() { &all } else { &runs });
     }
     if args.iter().any(|a| a == "convergence") {
-        convergence();
+        convergence(!args.iter().any(|a| a == "fracture"));
     }
     // `tau=X` and `tolerance=X` anywhere: the settings of the default-scene
     // runs (the solver's defaults otherwise).

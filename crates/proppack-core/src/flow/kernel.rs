@@ -650,8 +650,9 @@ mod tests {
 
     /// A duct along z (3 nodes, periodic) between walls on x and on y off
     /// the nodes, centred as the solver centres them: both faces of an axis
-    /// at the fraction `q[axis]` of their links. Its edge nodes have links
-    /// into two faces and diagonal links that meet a face past a corner.
+    /// at the fraction `q[axis]` of their links (bounce-back at 1/2). Its
+    /// edge nodes have links into two faces, and diagonal links that cross
+    /// both face planes, rebuilt with the nearer face's `q`.
     fn duct(q: [Real; 2]) -> Mesh {
         let n = [4, 5];
         let gap = |axis: usize| n[axis] as Real - 1.0 + 2.0 * q[axis];
@@ -679,19 +680,20 @@ mod tests {
     fn plane_walls_in_the_corners_of_a_duct_grow_no_mode() {
         // The stability analysis of the plane rule (benches/plane_wall_rule.py)
         // is of a slit; here the real update of a duct, where two walled faces
-        // meet, runs from random populations without force: every mode but
-        // the mass must decay (the second look may sit at round-off). With
-        // the rule let down to tau = 0.51 (`PLANE_RULE_MIN_TAU` = 0.5) the
-        // departure grew between the two looks in every one of these ducts,
-        // up to 900 times, and at 0.52 by 3.4 times in the second (there the
-        // solver uses CLI, run here too).
+        // meet, runs from random populations without force, and no mode but
+        // the mass may grow: the departure must fall between the two looks
+        // (to round-off from tau = 0.8 on, by 1e-5 to 1e-6 at 0.55, by 0.7 to
+        // 0.93 times at 0.52, where CLI stands in). It can fail: with the
+        // rule let down below 0.55 (`PLANE_RULE_MIN_TAU` = 0.5, a one-off
+        // run) the departure grew between the looks at tau = 0.51 in all
+        // three ducts, up to 890 times, and at 0.52 by 3.4 times in the second.
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         for q in [[0.55, 0.95], [0.95, 0.6], [0.5, 0.85]] {
             let mesh = duct(q);
             assert_eq!(mesh.fluid, 4 * 5 * 3);
             let plane_weighted = mesh.plane_links.len();
-            assert!(plane_weighted > 0 && mesh.links.is_empty(), "every link of the duct is a plane link: {q:?}");
+            assert!(plane_weighted > 0 && mesh.links.is_empty(), "no link of the duct uses CLI: {q:?}");
             for tau in [0.52, 0.55, 0.8, 2.0] {
                 let collision = Collision::trt(tau, [0.0; 3]);
                 let mut state = Populations::new(&mesh);
@@ -708,8 +710,9 @@ mod tests {
                         looks.push(departure(&mesh, &state));
                     }
                 }
+                // Falling between the looks, or down to round-off.
                 assert!(
-                    looks[0] < 1e-2 * start && looks[1] <= looks[0].max(1e-20 * start),
+                    looks[0] < 1e-2 * start && (looks[1] < looks[0] || looks[1] < 1e-20 * start),
                     "q = {q:?}, tau = {tau}: departure {start:e} at the start, {looks:?} after 800 and 1600 steps"
                 );
             }

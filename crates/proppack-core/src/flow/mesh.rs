@@ -361,9 +361,11 @@ pub(crate) fn plane_weights(kappa: Real, tau: Real) -> [Real; 4] {
 /// Smallest tau for [`plane_weights`]' own rule: the update of a slit of 8
 /// nodes (modes uniform along the walls) has a spectral radius of up to
 /// 1 + 1.1e-3 at tau = 0.51-0.53 and `q` from 0.7 to 1 (a mode that grows),
-/// and 1 from 0.54 up to 3 (`benches/plane_wall_rule.py stability`); a
-/// duct, where two walled faces meet, decays from 0.55 on and grows a mode
-/// at 0.51-0.52 (`kernel::tests::plane_walls_in_the_corners_of_a_duct_grow_no_mode`).
+/// and 1 from 0.54 up to 3 (`benches/plane_wall_rule.py stability`). Ducts,
+/// where two walled faces meet, grow no mode at 0.55, 0.8 and 2
+/// (`kernel::tests::plane_walls_in_the_corners_of_a_duct_grow_no_mode`);
+/// with the rule forced below 0.55 they grew one at 0.51 (all three ducts
+/// tried) and 0.52 (one of three).
 pub(crate) const PLANE_RULE_MIN_TAU: Real = 0.55;
 
 impl Domain {

@@ -494,10 +494,12 @@ impl FlowResult {
 /// `k = k_fine + (k_fine - k_coarse) / ((r_fine / r_coarse)^2 - 1)`
 /// (Khirevich & Patzek 2018, Phys. Fluids 30, 093604, use it for LBM
 /// permeabilities). On very regular lattices the error also oscillates with
-/// the resolution, so the estimate is an indication, not a bound; on a dense
-/// random pack (measured at 8-24 nodes per diameter) the error fell faster
-/// than second order, and the estimate overstated it 2.7-10 times: a reason to
-/// refine, not a correction to apply.
+/// the resolution, so the estimate is an indication, not a bound; on dense
+/// random packs (measured at 8-24 nodes per diameter) the error falls faster
+/// than second order, and the estimate was 2.8 times the error of a run at
+/// 12 nodes per diameter on one pack and 0.65 times it on another (the
+/// default scene's slab, BENCHMARKS.md): a reason to refine, not a bound or
+/// a correction to apply.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Extrapolated {
     /// The run at the requested resolution.
