@@ -495,11 +495,12 @@ impl FlowResult {
 /// (Khirevich & Patzek 2018, Phys. Fluids 30, 093604, use it for LBM
 /// permeabilities). On very regular lattices the error also oscillates with
 /// the resolution, so the estimate is an indication, not a bound; on dense
-/// random packs (measured at 8-24 nodes per diameter) the error falls faster
-/// than second order, and the estimate was 2.8 times the error of a run at
-/// 12 nodes per diameter on one pack and 0.65 times it on another (the
-/// default scene's slab, BENCHMARKS.md): a reason to refine, not a bound or
-/// a correction to apply.
+/// random packs (measured at 8-24 nodes per diameter) the error does not
+/// follow second order (faster on a 5 x 5 x 10 d pack, slower from 8 to 12
+/// on the default scene's slab), and the estimate was 2.7 times the error
+/// of a run at 12 nodes per diameter on the first and 0.66 times it on the
+/// second (BENCHMARKS.md): a reason to refine, not a bound or a correction
+/// to apply.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Extrapolated {
     /// The run at the requested resolution.
