@@ -107,7 +107,8 @@ def halfway_twin(pack: Any, axis: int, resolution: float, threads: int, image: n
         raise RuntimeError(f"node image {image.shape} and proppack's lattice {lattice.shape} differ in shape")
     # proppack leaves closed pockets out of the run (their fluid is at rest,
     # velocity zero); lbmpy runs them, and they carry no flow there either.
-    solid_only_in_proppack = int((lattice & ~image).sum())
+    pockets = lattice & ~image
+    solid_only_in_proppack = int(pockets.sum())
     fluid_only_in_proppack = int((~lattice & image).sum())
     if fluid_only_in_proppack or solid_only_in_proppack != last.closed_nodes:
         raise RuntimeError(
@@ -128,7 +129,7 @@ def halfway_twin(pack: Any, axis: int, resolution: float, threads: int, image: n
         "cells_compared": int(image.size),
         "closed_nodes": int(last.closed_nodes),
     }
-    return twin, lattice & ~image
+    return twin, pockets
 
 
 def same_voxel_checks(rows: Dict[str, List[Dict[str, Any]]], label: Any) -> List[str]:

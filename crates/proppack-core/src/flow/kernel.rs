@@ -692,8 +692,7 @@ mod tests {
         for q in [[0.55, 0.95], [0.95, 0.6], [0.5, 0.85]] {
             let mesh = duct(q);
             assert_eq!(mesh.fluid, 4 * 5 * 3);
-            let plane_weighted = mesh.plane_links.len();
-            assert!(plane_weighted > 0 && mesh.links.is_empty(), "no link of the duct uses CLI: {q:?}");
+            assert!(!mesh.plane_links.is_empty() && mesh.links.is_empty(), "no link of the duct uses CLI: {q:?}");
             for tau in [0.52, 0.55, 0.8, 2.0] {
                 let collision = Collision::trt(tau, [0.0; 3]);
                 let mut state = Populations::new(&mesh);
