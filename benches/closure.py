@@ -61,7 +61,7 @@ def main() -> None:
     )
     total = time.perf_counter() - started
     rows = []
-    for (compaction, flow), row in zip(curve.stages, curve.rows()):
+    for (compaction, flow), row in zip(curve.stages, curve.rows):
         sheet = SHEET.get(round(compaction.target))
         row.update(
             target=compaction.target, grains=pack.n, compact_seconds=compaction.seconds, compact_steps=compaction.steps,

@@ -21,7 +21,9 @@ distribution; :func:`size_classes` shows what a grade means),
 (the regular arrangements and periodic unit cells, listed in :data:`LATTICES`);
 :func:`permeability` (lattice-Boltzmann permeability and conductivity of the
 pore space, a :class:`FlowResult`); :func:`sweep` (a study over widths, grades
-and seeds on a process pool or Dask, resumable, giving a :class:`Study`); and the exceptions
+and seeds on a process pool or Dask, resumable, giving a :class:`Study`); every
+result is a :class:`Result` (frozen attributes, ``to_dict()``, ``rows`` and
+``to_frame()``, a repr with units); and the exceptions
 :class:`ProppackError`, :class:`InvalidInputError` (also a ``ValueError``),
 :class:`FormatError` (a malformed file, an ``InvalidInputError``),
 :class:`FileError` (also an ``OSError``), :class:`OutOfMemoryError` (a flow
@@ -43,6 +45,7 @@ from ._packing import RULE_NAMES, WALL_NAMES, Packing
 from ._analysis import Report, analyze, plot_profiles
 from ._flow import FLOW_DEFAULTS, FlowResult, permeability
 from ._records import CheckReport, Contacts, Profile, SizeClasses
+from ._results import Result
 from ._io import read
 from ._lattice import LATTICES, LatticeForm, lattice
 from ._materials import MATERIALS, Material
@@ -74,6 +77,7 @@ __all__ = [
     "RULE_NAMES",
     "SizeClasses",
     "Report",
+    "Result",
     "Study",
     "WALL_NAMES",
     "__version__",

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, Mapping, Optional, Union
+from typing import Any, Dict, List, Mapping, Optional, Union
 
 import numpy as np
 
 from . import _proppack
 from ._packing import Packing
 from ._records import Record
+from ._results import quantity
 
 __all__ = ["Report", "analyze", "plot_profiles"]
 
@@ -32,25 +33,26 @@ class Report(Record):
 
     __slots__ = ()
 
-    def __repr__(self) -> str:
+    def _summary(self) -> List[str]:
         if "porosity" not in self._data or "count" not in self._data:
-            return f"Report({self._data!r})"
+            return super()._summary()
         unit = _UNIT_SYMBOLS.get(str(self._data.get("length_unit")), "")
-        fmt = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
         porosity = self._data["porosity"]
         k = (self._data.get("permeability") or {}).get("bulk") or {}
         d = self._data.get("diameters") or {}
         lbm = (self._data.get("permeability") or {}).get("lbm")
         # Each estimate is labelled by its model, k and k w of one model together.
         estimates = [("kozeny_carman", k)] + ([] if lbm is None else [("lbm", lbm)])
-        models = ", ".join(
-            f"{name}=(k={fmt(e.get('darcy'), '.4g')} D, k w={fmt(e.get('conductivity_md_ft'), '.4g')} mD.ft)"
-            for name, e in estimates
-        )
-        return (
-            f"Report(n={self._data['count']}, porosity={fmt(porosity.get('whole_box'), '.4f')} "
-            f"(bulk {fmt(porosity.get('bulk'), '.4f')}), d32={fmt(d.get('sauter'), '.4g')} {unit}, {models})"
-        )
+        return [
+            f"n={self._data['count']}",
+            f"porosity={quantity(porosity.get('whole_box'), '.4f')} (bulk {quantity(porosity.get('bulk'), '.4f')})",
+            f"d32={quantity(d.get('sauter'), '.4g', unit)}",
+            *(
+                f"{name}=(k={quantity(e.get('darcy'), '.4g', 'D')}, "
+                f"k w={quantity(e.get('conductivity_md_ft'), '.4g', 'mD.ft')})"
+                for name, e in estimates
+            ),
+        ]
 
 
 def analyze(

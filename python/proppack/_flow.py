@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING, Any, Callable, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, List, Optional, Sequence, Tuple, Union
 
 from . import _proppack
 from ._packing import Packing
 from ._progress import FlowBar, resolve
+from ._results import Result
 
 if TYPE_CHECKING:  # pragma: no cover
     import pyvista
@@ -22,7 +23,7 @@ FLOW_DEFAULTS = dict(_proppack.flow_defaults())
 FlowProgressCallback = Callable[[int, int, float, float], Any]
 
 @dataclasses.dataclass(frozen=True, repr=False)
-class FlowResult:
+class FlowResult(Result):
     """A permeability and how it was obtained.
 
     ``k`` (the pack's length unit squared), ``k_m2``, ``darcy``,
@@ -140,17 +141,25 @@ class FlowResult:
 
         return velocity_to_pyvista(self)
 
-    def __repr__(self) -> str:
+    def _summary(self) -> List[str]:
+        unit = f"{self.unit}^2"
         if self.converged and self.darcy is not None:
-            k = f"k={self.k:.4g} {self.unit}^2 ({self.darcy:.4g} D)"
+            parts = [f"k={self.k:.4g} {unit} ({self.darcy:.4g} D)"]
             if self.conductivity_md_ft is not None:
-                k += f", conductivity={self.conductivity_md_ft:.4g} mD.ft"
+                parts.append(f"conductivity={self.conductivity_md_ft:.4g} mD.ft")
+            if self.error_estimate is not None:
+                parts.append(f"error_estimate={self.error_estimate:.2%} (Richardson, {self.coarse_resolution:.3g})")
         else:
-            k = f"no permeability ({self.status}; last estimate {self.k_last:.4g} {self.unit}^2)"
-        return (
-            f"FlowResult(axis={self.axis}, {k}, porosity={self.porosity:.4f}, "
-            f"resolution={self.resolution:.3g}, {self.boundary}, steps={self.steps}, {self.seconds:.2f} s)"
-        )
+            parts = [f"NO PERMEABILITY ({self.status}; last estimate {self.k_last:.4g} {unit})"]
+        return [
+            f"axis={self.axis}",
+            *parts,
+            f"porosity={self.porosity:.4f}",
+            f"resolution={self.resolution:.3g}",
+            self.boundary,
+            f"steps={self.steps}",
+            f"{self.seconds:.2f} s",
+        ]
 
 
 def permeability(

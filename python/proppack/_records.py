@@ -3,24 +3,30 @@
 from __future__ import annotations
 
 import json
-from typing import Any, Dict, Iterator, Mapping, NamedTuple
+from typing import Any, Dict, Iterator, List, Mapping, NamedTuple
 
 import numpy as np
+
+from ._results import Result, flat_row, quantity
 
 __all__ = ["CheckReport", "Contacts", "Profile", "Record", "SizeClasses"]
 
 
-class Record(Mapping[str, Any]):
-    """A result of the core read as attributes or keys (``r.x`` is ``r["x"]``).
+class Record(Result, Mapping[str, Any]):
+    """A result of the core read as attributes or keys (``r.x`` is ``r["x"]``), read-only.
 
-    Nested dicts are records too; :meth:`to_dict` gives plain dicts (a copy)
-    and :meth:`to_json` JSON (arrays as lists).
+    Nested dicts are records too; :meth:`to_dict` gives plain dicts (a copy),
+    :meth:`to_json` JSON (arrays as lists), :meth:`~Result.to_frame` a
+    one-row table of its scalars (a :class:`Result`).
     """
 
     __slots__ = ("_data",)
 
     def __init__(self, data: Dict[str, Any]) -> None:
-        self._data = data
+        object.__setattr__(self, "_data", data)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"a {type(self).__name__} is read-only: it cannot set {name!r}")
 
     def __getitem__(self, key: str) -> Any:
         value = self._data[key]
@@ -91,8 +97,8 @@ class Record(Mapping[str, Any]):
         """
         return json.dumps(self._data, default=lambda v: v.tolist(), indent=2)
 
-    def __repr__(self) -> str:
-        return f"{type(self).__name__}({self._data!r})"
+    def _summary(self) -> List[str]:
+        return [f"{key}={value!r}" for key, value in flat_row(self._data).items()]
 
 
 class CheckReport(Record):
@@ -100,13 +106,14 @@ class CheckReport(Record):
 
     __slots__ = ()
 
-    def __repr__(self) -> str:
+    def _summary(self) -> List[str]:
         d = self._data
-        return (
-            f"CheckReport(valid={d['valid']}, spheres={d['spheres']}, overlaps={d['overlaps']}, "
-            f"outside={d['outside']}, suspended={d['suspended']}, bad_supports={d['bad_supports']}, "
-            f"not_finite={d['not_finite']}, max_overlap={d['max_overlap']:.3g} d)"
-        )
+        counts = ("spheres", "overlaps", "outside", "suspended", "bad_supports", "not_finite")
+        return [
+            f"valid={d['valid']}",
+            *(f"{name}={d[name]}" for name in counts),
+            f"max_overlap={quantity(d['max_overlap'], '.3g', 'd')}",
+        ]
 
 
 class SizeClasses(Record):
@@ -114,10 +121,21 @@ class SizeClasses(Record):
 
     __slots__ = ()
 
-    def __repr__(self) -> str:
+    _columns = ("diameter", "number_fraction", "mass_fraction")
+
+    @property
+    def rows(self) -> List[Dict[str, Any]]:
+        """One row per class, largest first: ``diameter``, ``number_fraction``, ``mass_fraction``."""
+        d = self._data
+        return [
+            {"diameter": float(x), "number_fraction": float(n), "mass_fraction": float(m)}
+            for x, n, m in zip(d["diameters"], d["number_fractions"], d["mass_fractions"])
+        ]
+
+    def _summary(self) -> List[str]:
         d = self._data
         diameters = ", ".join(f"{x:.4g}" for x in d["diameters"])
-        return f"SizeClasses(diameters=[{diameters}], sauter_diameter={d['sauter_diameter']:.4g})"
+        return [f"diameters=[{diameters}]", f"sauter_diameter={d['sauter_diameter']:.4g}"]
 
 
 class Profile(NamedTuple):

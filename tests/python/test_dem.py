@@ -205,7 +205,8 @@ def test_a_conductivity_curve_loads_in_stages_and_falls_with_stress(tmp_path):
         assert flow.width == pytest.approx(compaction.width)
     assert "psi" in repr(curve) and "mD.ft" in repr(curve)
     pandas = pytest.importorskip("pandas")
-    assert isinstance(curve.table, pandas.DataFrame) and list(curve.table.columns) == list(table)
+    frame = curve.to_frame()
+    assert isinstance(frame, pandas.DataFrame) and list(frame.columns) == list(table)
     pytest.importorskip("matplotlib")
     figure = curve.plot(reference={2000: 1e4, 8000: 4e3}, path=str(tmp_path / "curve.png"))
     assert (tmp_path / "curve.png").stat().st_size > 0

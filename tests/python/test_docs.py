@@ -6,7 +6,7 @@ import importlib
 import pytest
 
 import proppack
-from proppack import _analysis, _flow, _io, _lattice, _materials, _packing, _records, _simulate, _sizes
+from proppack import _analysis, _flow, _io, _lattice, _materials, _packing, _records, _results, _simulate, _sizes
 from proppack._sweep import driver as _sweep_driver
 from proppack._sweep import statistics as _sweep_statistics
 from proppack._sweep import study as _sweep_study
@@ -22,6 +22,7 @@ MODULES = [
     _lattice,
     _materials,
     _records,
+    _results,
     _flow,
     _compact,
     _curve,
@@ -37,11 +38,10 @@ NEEDS = {
     "proppack._analysis.plot_profiles": ("matplotlib",),
     "proppack.dem._compact": ("lammps",),
     "proppack.dem._curve": ("lammps",),
-    "proppack.dem._curve.ConductivityCurve.table": ("pandas",),
-    "proppack.dem._curve.ConductivityCurve.to_frame": ("pandas",),
     "proppack.dem._curve.ConductivityCurve.plot": ("matplotlib",),
     "proppack._sweep.statistics": ("scipy",),
-    "proppack._sweep.study.Study.table": ("pandas",),
+    "proppack._sweep.study.Study.to_frame": ("pandas",),
+    "proppack._results.Result": ("pandas",),
     "proppack._sweep.study.Study.summary_rows": ("scipy",),
     "proppack._sweep.study.Study.summary": ("pandas", "scipy"),
     "proppack._sweep.study.Study.seeds_needed": ("pandas", "scipy"),

@@ -120,7 +120,7 @@ def test_a_step_cap_gives_no_permeability():
     result = proppack.permeability(slit(), resolution=8, max_steps=60, tolerance=1e-13)
     assert not result.converged and result.status == "step_limit"
     assert result.k is None and result.darcy is None and result.k_last > 0
-    assert "no permeability" in repr(result)
+    assert "NO PERMEABILITY" in repr(result)
 
 
 def test_progress_callback_and_exceptions_stop_the_run():

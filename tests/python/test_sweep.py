@@ -130,7 +130,7 @@ def test_table_summary_and_packs_folder(tmp_path):
     study = proppack.sweep(
         width=[2.0, 3.0], diameter=0.6, height=3.0, length=3.0, seeds=3, workers=2, packs_dir=tmp_path / "packs"
     )
-    table = study.table
+    table = study.to_frame()
     assert list(table.index) == list(range(6))
     assert table["seed"].tolist() == [0, 1, 2] * 2 and table["diameter"].eq(0.6).all()
     assert table["spheres"].dtype == "int64" and table["porosity_bulk"].dtype == "float64"

@@ -7,6 +7,7 @@ import os
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 from .. import _proppack
+from .._results import Result
 from .plan import INPUTS, PathLike, tasks_of
 from .statistics import mean_std_ci, seeds_needed
 from .stores import read_study
@@ -32,7 +33,7 @@ SUMMARY_METRICS: Tuple[str, ...] = (
 )
 
 
-class Study:
+class Study(Result):
     """The rows of a study, with its summary and its chart.
 
     Attributes
@@ -63,11 +64,57 @@ class Study:
     (True, ['width'], [], [3.0, 3.0, 3.0, 4.0, 4.0, 4.0])
     """
 
+    __slots__ = ("_rows", "_meta", "_out", "_missing")
+
     def __init__(self, rows: List[Dict[str, Any]], meta: Dict[str, Any], out: Optional[str], missing: List[int]):
-        self.rows = sorted(rows, key=lambda r: r["task"])
-        self.meta = meta
-        self.out = out
-        self.missing = sorted(missing)
+        self._rows = sorted(rows, key=lambda r: r["task"])
+        self._meta = meta
+        self._out = out
+        self._missing = sorted(missing)
+
+    @property
+    def rows(self) -> List[Dict[str, Any]]:
+        """One dict per computed realisation, in task order."""
+        return self._rows
+
+    @property
+    def meta(self) -> Dict[str, Any]:
+        """The study's definition (see the class's attributes)."""
+        return self._meta
+
+    @property
+    def out(self) -> Optional[str]:
+        """The file the rows are in, or ``None``."""
+        return self._out
+
+    @property
+    def missing(self) -> List[int]:
+        """Tasks with no row (their worker died or the executor broke)."""
+        return self._missing
+
+    @property
+    def _columns(self) -> List[str]:  # type: ignore[override]
+        return [name for name, _ in self._meta["columns"]]
+
+    def to_dict(self) -> Dict[str, List[Any]]:
+        """The rows as a dict of columns (lists), in task order.
+
+        Returns
+        -------
+        dict of str to list
+            One list per column of the study (``meta["columns"]``), one entry per row.
+
+        Examples
+        --------
+        >>> import proppack
+        >>> from concurrent.futures import ThreadPoolExecutor
+        >>> with ThreadPoolExecutor(2) as pool:
+        ...     study = proppack.sweep(width=[3.0, 4.0], height=3.0, length=3.0, diameter=0.6,
+        ...                            seeds=2, executor=pool)
+        >>> study.to_dict()["width"]
+        [3.0, 3.0, 4.0, 4.0]
+        """
+        return {name: [row.get(name) for row in self._rows] for name in self._columns}
 
     @classmethod
     def read(cls, out: PathLike) -> "Study":
@@ -127,12 +174,21 @@ class Study:
         """The swept keywords (not the seed), in the study's order."""
         return list(self.meta["swept"])
 
-    @property
-    def table(self) -> Any:
+    def to_frame(self) -> Any:
         """The rows as a pandas DataFrame (needs pandas), one per realisation, in task order.
 
         Indexed by ``task``; the columns are those of the rows, each of its
         kind (float64, int64, bool; nullable where a row has none).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per realisation, indexed by ``task``.
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed.
 
         Examples
         --------
@@ -141,13 +197,12 @@ class Study:
         >>> with ThreadPoolExecutor(2) as pool:
         ...     study = proppack.sweep(width=[3.0, 4.0], height=3.0, length=3.0, diameter=0.6,
         ...                            seeds=3, executor=pool)
-        >>> table = study.table
+        >>> table = study.to_frame()
         >>> table.index.name, len(table), table["porosity_bulk"].dtype.name
         ('task', 6, 'float64')
         """
         pd = _pandas()
-        columns = [name for name, _ in self.meta["columns"]]
-        frame = pd.DataFrame.from_records(self.rows, columns=columns)
+        frame = pd.DataFrame.from_records(self.rows, columns=self._columns)
         for name, kind in self.meta["columns"]:
             if kind == "float":
                 frame[name] = frame[name].astype("float64")
@@ -420,12 +475,15 @@ class Study:
             figure.savefig(os.fspath(path), dpi=100)
         return figure
 
-    def __repr__(self) -> str:
+    def _summary(self) -> List[str]:
         total = len(self.rows) + len(self.missing)
-        return (
-            f"Study(rows={len(self.rows)}/{total}, failed={len(self.failed)}, swept={self.swept}, "
-            f"seeds={len(self.meta['seeds'])}, out={self.out!r})"
-        )
+        return [
+            f"rows={len(self.rows)}/{total}",
+            f"failed={len(self.failed)}",
+            f"swept={self.swept}",
+            f"seeds={len(self.meta['seeds'])}",
+            f"out={self.out!r}",
+        ]
 
 
 _METRIC_LABELS = {

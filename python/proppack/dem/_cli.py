@@ -85,7 +85,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             _write_table(args.out, table)
         if args.plot:
             curve.plot(path=args.plot)
-        print(json.dumps(curve.rows(), indent=2) if args.json else repr(curve))
+        print(json.dumps(curve.rows, indent=2) if args.json else repr(curve))
         return 0 if all(table["converged"]) else EXIT_ERROR
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

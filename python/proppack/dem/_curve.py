@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, 
 from .._analysis import matplotlib_figure
 from .._flow import FlowResult, permeability
 from .._materials import Material
+from .._results import Result
 from .._packing import Packing
 from ._compact import CompactionResult, compact_stages
 from ._model import Equilibrium
@@ -17,7 +18,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["COLUMNS", "ConductivityCurve", "conductivity_curve"]
 
-#: The columns of :attr:`ConductivityCurve.table`, in order.
+#: The columns of :meth:`ConductivityCurve.to_frame`, in order.
 COLUMNS = (
     "stress",
     "width",
@@ -34,7 +35,7 @@ DEFAULT_STRESSES = (2000.0, 4000.0, 6000.0, 8000.0, 10000.0)
 
 
 @dataclasses.dataclass(frozen=True, repr=False)
-class ConductivityCurve:
+class ConductivityCurve(Result):
     """Conductivity of one pack loaded in stages of closure stress.
 
     Attributes
@@ -51,6 +52,9 @@ class ConductivityCurve:
     stress_unit: str
     unit: str
 
+    _columns = COLUMNS
+
+    @property
     def rows(self) -> List[Dict[str, Any]]:
         """One dict per stage, with the keys :data:`COLUMNS`.
 
@@ -71,7 +75,7 @@ class ConductivityCurve:
         >>> pack = proppack.lattice("sc", box=(1.8, 1.2, 3.0), diameter=0.6)
         >>> curve = proppack.conductivity_curve(pack, [2000, 4000], proppant="lightweight_ceramic",
         ...                                     rock="sandstone", flow=dict(resolution=6), progress=False)
-        >>> rows = curve.rows()
+        >>> rows = curve.rows
         >>> [row["converged"] for row in rows], rows[1]["width"] < rows[0]["width"] < 1.8
         ([True, True], True)
         """
@@ -90,24 +94,6 @@ class ConductivityCurve:
                 }
             )
         return rows
-
-    @property
-    def table(self) -> Any:
-        """The :meth:`rows` as a pandas DataFrame, or a dict of lists without pandas.
-
-        Examples
-        --------
-        >>> import proppack
-        >>> pack = proppack.lattice("sc", box=(1.8, 1.2, 3.0), diameter=0.6)
-        >>> curve = proppack.conductivity_curve(pack, [4000], proppant="lightweight_ceramic", rock="sandstone",
-        ...                                     flow=dict(resolution=6), progress=False)
-        >>> curve.table.shape  # with pandas installed
-        (1, 8)
-        """
-        try:
-            return self.to_frame()
-        except ImportError:
-            return self.to_dict()
 
     def to_dict(self) -> Dict[str, List[Any]]:
         """The :meth:`rows` as a dict of columns (lists).
@@ -130,35 +116,8 @@ class ConductivityCurve:
         >>> columns["converged"]
         [True]
         """
-        rows = self.rows()
+        rows = self.rows
         return {column: [row[column] for row in rows] for column in COLUMNS}
-
-    def to_frame(self) -> Any:
-        """The :meth:`rows` as a pandas DataFrame (needs pandas).
-
-        Returns
-        -------
-        pandas.DataFrame
-            One row per stage, the columns :data:`COLUMNS`.
-
-        Raises
-        ------
-        ImportError
-            pandas is not installed.
-
-        Examples
-        --------
-        >>> import proppack
-        >>> pack = proppack.lattice("sc", box=(1.8, 1.2, 3.0), diameter=0.6)
-        >>> curve = proppack.conductivity_curve(pack, [4000], proppant="lightweight_ceramic", rock="sandstone",
-        ...                                     flow=dict(resolution=6), progress=False)
-        >>> frame = curve.to_frame()
-        >>> frame.shape, bool(frame["conductivity_md_ft"].gt(0).all())
-        ((1, 8), True)
-        """
-        import pandas
-
-        return pandas.DataFrame(self.rows(), columns=list(COLUMNS))
 
     def plot(
         self,
@@ -203,7 +162,7 @@ class ConductivityCurve:
         """
         figure = matplotlib_figure("ConductivityCurve.plot")(figsize=(6.4, 4.8), layout="constrained")
         ax = figure.add_subplot()
-        rows = [row for row in self.rows() if row["conductivity_md_ft"] is not None]
+        rows = [row for row in self.rows if row["conductivity_md_ft"] is not None]
         ax.plot(
             [row["stress"] for row in rows],
             [row["conductivity_md_ft"] for row in rows],
@@ -222,13 +181,13 @@ class ConductivityCurve:
             figure.savefig(path)
         return figure
 
-    def __repr__(self) -> str:
+    def _summary(self) -> List[str]:
         parts = []
-        for row in self.rows():
+        for row in self.rows:
             c = row["conductivity_md_ft"]
-            shown = f"{c:,.0f} mD.ft" if c is not None else "not converged"
+            shown = f"{c:,.0f} mD.ft" if c is not None else "NOT CONVERGED"
             parts.append(f"{row['stress']:,.0f} {self.stress_unit}: {shown}")
-        return f"ConductivityCurve({'; '.join(parts)})"
+        return ["; ".join(parts)]
 
 
 def conductivity_curve(

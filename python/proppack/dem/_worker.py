@@ -1,6 +1,6 @@
 """The MPI side of ``compact(..., ranks=N)``: ``mpiexec -n N python -m proppack.dem._worker SPEC``.
 
-Every rank runs the same staged compaction (:class:`proppack.dem._compact._Run`,
+Every rank runs the same staged compaction (:class:`proppack.dem._run.Run`,
 whose measurements are global sums); rank 0 prints ``progress <stress in Pa>``
 at each check and ``stage <i>`` when stage ``i`` is at rest, after writing its
 state into the scratch folder, which the parent process reads.
@@ -68,7 +68,7 @@ def read_stage(scratch: str, index: int) -> Tuple[Dict[str, Any], int, bool]:
 
 def main(spec_path: str) -> int:
     """Run every stage on this rank; rank 0 reports."""
-    from ._compact import _read_pairs, _Run
+    from ._run import Run, read_pairs
 
     with open(spec_path) as f:
         spec = json.load(f)
@@ -82,7 +82,7 @@ def main(spec_path: str) -> int:
     if rank == 0:
         pack.write(data, unit="m", density=grain.density)
     try:
-        run = _Run(lmp, pack, data, grain, face, Equilibrium(**spec["equilibrium"]))
+        run = Run(lmp, pack, data, grain, face, Equilibrium(**spec["equilibrium"]))
 
         def report(pascals: float) -> None:
             if rank == 0:
@@ -93,7 +93,7 @@ def main(spec_path: str) -> int:
             steps, converged = run.until_rest(report)
             final = run.state(scratch)
             if rank == 0:
-                _read_pairs(final)
+                read_pairs(final)
                 np.savez(os.path.join(scratch, f"stage{index}.npz"), **{n: final[n] for n in _ARRAYS})
                 scalars = {"width": final["width"], "stress": final["stress"], "steps": steps, "converged": converged}
                 with open(os.path.join(scratch, f"stage{index}.json"), "w") as f:

@@ -1,0 +1,1 @@
+"""Helpers of benches/compare.py: the cross-tool packing benchmark, one module per concern."""
