@@ -14,7 +14,8 @@
 # and CLI tests; the 1e6-sphere check in release mode; the Python suite
 # against the wheel, the sdist and the oldest supported numpy (venvs in
 # target/python, the wheel's in .venv); the smoke mode of the cross-tool
-# benchmark.
+# benchmark; the docs site (Sphinx in .venv, warnings as errors) in
+# target/docs-site, with the Rust API docs in its rust/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -86,6 +87,19 @@ python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q "$wheel[plot,study,viz,dem]" pytest vtk nbclient ipykernel
 python_suite .venv
+
+step "docs site (Sphinx, warnings as errors)"
+echo "installing the docs toolchain into .venv (docs/requirements.txt: sphinx, pydata-sphinx-theme, numpydoc, sphinx-gallery, myst-parser, myst-nb)"
+.venv/bin/python -m pip install -q -r docs/requirements.txt
+# The gallery and the tutorial run against the wheel; nothing of an earlier build is reused.
+rm -rf target/docs-site docs/auto_examples
+.venv/bin/sphinx-build -W --keep-going -q -b html docs target/docs-site
+# The Rust API docs of the first step, which the site's index links under rust/.
+cp -r target/doc target/docs-site/rust
+for link in $(grep -o 'href="rust/[^"]*"' target/docs-site/index.html | sed 's/^href="//; s/"$//'); do
+    [ -f "target/docs-site/$link" ] || { echo "target/docs-site/index.html links $link, which rustdoc did not write"; exit 1; }
+done
+echo "the site is in target/docs-site"
 
 step "Python tests against the sdist"
 # Built in a fresh venv by pip, sharing target/ for the dependencies: a file
