@@ -1,6 +1,6 @@
 //! Criterion benchmark of the flow solver's time loop.
 //!
-//! `cargo bench -p proppack-core --bench flow`. A memory-bound lattice: a
+//! `cargo bench -p proppack-flow --bench flow`. A memory-bound lattice: a
 //! periodic simple cubic array, c = 0.216, 7 x 7 x 7 cells at 12 nodes per
 //! diameter (1.1 million fluid nodes, about 280 MB), 100 steps per
 //! iteration, on one thread and on all. Throughput is in fluid-node updates
@@ -18,8 +18,8 @@
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use proppack_core::flow::{FlowOptions, WallTreatment, permeability};
 use proppack_core::{CellOptions, Form, unit_cell};
+use proppack_flow::{FlowOptions, WallTreatment, permeability};
 
 fn flow(c: &mut Criterion) {
     let cell = |cells| {

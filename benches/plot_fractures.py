@@ -2,7 +2,7 @@
 
 Reads the CSV block printed by the flow validation example and writes a PNG:
 
-    cargo run --release -p proppack-core --example flow_validation -- fractures 6 > fractures.txt
+    cargo run --release -p proppack-flow --example flow_validation -- fractures 6 > fractures.txt
     python benches/plot_fractures.py fractures.txt benches/results/fractures.png
 
 Needs matplotlib (``pip install matplotlib``).

@@ -53,8 +53,9 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --all-features --lock
 step "Rust tests (unit, integration, doc, CLI)"
 cargo test --workspace --all-features --locked
 
-step "1e6 spheres through the checker (release)"
+step "1e6 spheres through the checker, and the slow flow cases (release)"
 cargo test --release --locked -p proppack-core --test suite -- --ignored
+cargo test --release --locked -p proppack-flow --test suite -- --ignored
 
 # The Python package is tested as users get it: the abi3 wheel, installed
 # into a fresh venv and imported from outside the source tree (so that

@@ -1,18 +1,18 @@
 //! `proppack permeability FILE`: the lattice-Boltzmann permeability of a
 //! pack's pore space along one axis, and the fracture conductivity.
 //!
-//! The flags map one to one onto the core's `FlowOptions`; the core checks
-//! every value and owns every default.
+//! The flags map one to one onto proppack-flow's `FlowOptions`; the flow
+//! crate checks every value and owns every default.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use proppack_core::analysis::{Axis, DEFAULT_BULK_MARGIN_DIAMETERS};
-use proppack_core::flow::{
-    self, DEFAULT_RESOLUTION, Extrapolated, FlowOptions, FlowResult, FlowStatus, Sample, WallTreatment,
-};
 use proppack_core::io::VtkEncoding;
+use proppack_flow::{
+    self as flow, DEFAULT_RESOLUTION, Extrapolated, FlowOptions, FlowResult, FlowStatus, Sample, WallTreatment,
+};
 
 use crate::errors::{CliError, EXIT_INTERRUPTED, stdout_error};
 use crate::input::PackFile;
@@ -132,7 +132,7 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
         return Ok(ExitCode::from(EXIT_INTERRUPTED));
     }
     if let (Some(path), Some(field)) = (&args.field, &result.velocity) {
-        proppack_core::io::write_vti(path, field, args.vtk_encoding)?;
+        proppack_core::io::write_vti(path, &field.grid(), &field.velocity, args.vtk_encoding)?;
     }
     let mut out = std::io::stdout().lock();
     if args.json {

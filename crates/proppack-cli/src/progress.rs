@@ -97,7 +97,7 @@ impl Monitor {
     }
 
     /// The flow solver's observer (`stop_after` counts steps).
-    pub fn observe_flow(&self, progress: proppack_core::flow::FlowProgress) -> ControlFlow<()> {
+    pub fn observe_flow(&self, progress: proppack_flow::FlowProgress) -> ControlFlow<()> {
         self.bar.set_length(progress.max_steps as u64);
         self.bar.set_position(progress.step as u64);
         self.bar.set_message(format!("residual {:.1e} (tolerance {:.0e})", progress.residual, progress.tolerance));

@@ -89,11 +89,10 @@ pub const PERIODIC: Named<proppack_core::Periodic> = Named(proppack_core::Scene:
 pub const AXIS: Named<proppack_core::analysis::Axis> = Named(|s| proppack_core::analysis::Axis::parse("axis", s));
 
 /// `--boundary`: the core's wall-treatment names.
-pub const BOUNDARY: Named<proppack_core::flow::WallTreatment> =
-    Named(|s| proppack_core::flow::WallTreatment::parse("boundary", s));
+pub const BOUNDARY: Named<proppack_flow::WallTreatment> = Named(|s| proppack_flow::WallTreatment::parse("boundary", s));
 
 /// `--sample`: the core's names of the ways to make a flow window periodic.
-pub const SAMPLE: Named<proppack_core::flow::Sample> = Named(|s| proppack_core::flow::Sample::parse("sample", s));
+pub const SAMPLE: Named<proppack_flow::Sample> = Named(|s| proppack_flow::Sample::parse("sample", s));
 
 /// `--concentration-unit`: the core's areal-concentration units.
 pub const CONCENTRATION_UNIT: Named<proppack_core::ConcentrationUnit> =

@@ -218,7 +218,7 @@ pub enum Error {
         available: Option<u64>,
     },
     /// The flow solver's lattice has more nodes than its 32-bit indices can
-    /// address ([`crate::flow::MAX_FLUID_NODES`], [`crate::flow::MAX_BOX_NODES`]).
+    /// address (`proppack_flow::MAX_FLUID_NODES`, `proppack_flow::MAX_BOX_NODES`).
     #[error(
         "the flow lattice would have {count} {what}, more than the {limit} that the solver's 32-bit indices can \
          address; lower the resolution or take a smaller window"

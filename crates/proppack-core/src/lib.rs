@@ -23,24 +23,33 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! Everything is at the root, one path per item, except three namespaces:
+//! Everything is at the root, one path per item, except two namespaces:
 //! [`analysis`] (porosity, profiles, contacts, permeability estimates,
-//! reports), [`flow`] (lattice-Boltzmann permeability) and [`io`] (file
-//! formats). The inputs are [`Scene`] and [`Options`], the result a
-//! [`Packing`]; [`check()`] and [`inspect`] verify a pack; [`unit_cell`] and
-//! [`in_box`] build regular arrangements; [`picture()`] says what a picture
-//! of a pack shows; [`tangency`] and [`support`] are the geometric solvers;
-//! with the `nalgebra` feature, `as_points3` / `from_points3` view points as
-//! nalgebra's.
+//! reports) and [`io`] (file formats). The inputs are [`Scene`] and
+//! [`Options`], the result a [`Packing`]; [`check()`] and [`inspect`] verify
+//! a pack; [`unit_cell`] and [`in_box`] build regular arrangements;
+//! [`picture()`] says what a picture of a pack shows; [`tangency`] and
+//! [`support`] are the geometric solvers; with the `nalgebra` feature,
+//! `as_points3` / `from_points3` view points as nalgebra's.
+//!
+//! The lattice-Boltzmann permeability of a pack's pore space is a crate of
+//! its own, `proppack-flow` (`proppack_flow::permeability`), built on this
+//! one; the flow errors are variants of [`Error`].
 
 #![deny(missing_docs)]
+
+/// The Rust blocks of README.md and docs/lattices.md, run as doc tests so
+/// that the documents' examples build and run as written.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+#[doc = include_str!("../../../docs/lattices.md")]
+pub struct DocumentExamples;
 
 pub mod analysis;
 mod check;
 #[cfg(feature = "nalgebra")]
 mod convert;
 mod error;
-pub mod flow;
 mod geometry;
 pub mod io;
 mod lattice;

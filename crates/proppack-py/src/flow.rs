@@ -1,14 +1,18 @@
 //! The flow solver for a Python `Packing`: options from keywords (unset ones
-//! take the core's defaults), the run without the GIL and interruptible,
-//! the result as a dict for `proppack.FlowResult`.
+//! take proppack-flow's defaults), the run without the GIL and
+//! interruptible, the result as a dict for `proppack.FlowResult`: its serde
+//! serialisation (the keys of `proppack permeability --json`) walked into
+//! Python values, and the velocity field as a numpy array.
 
 use std::ops::ControlFlow;
 
 use numpy::IntoPyArray;
 use numpy::ndarray::Array4;
-use proppack_core::flow::{self, FlowOptions, FlowProgress, FlowResult, Sample, WallTreatment};
+use proppack_flow::{self as flow, FlowOptions, FlowProgress, Sample, VelocityField, WallTreatment};
+use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
+use serde_json::Value;
 
 use crate::errors::{from_core, guard, invalid_input, out_of_memory};
 use crate::{convert, packing};
@@ -73,60 +77,71 @@ fn options(
     Ok(o)
 }
 
-/// The result as a dict of plain values (and the velocity as a numpy array).
-fn to_dict(py: Python<'_>, result: FlowResult) -> PyResult<Bound<'_, PyDict>> {
-    let out = PyDict::new(py);
-    out.set_item("axis", result.axis.name())?;
-    out.set_item("status", result.status.name())?;
-    out.set_item("converged", result.converged())?;
-    out.set_item("k", result.k)?;
-    out.set_item("k_last", result.k_last)?;
-    out.set_item("k_m2", result.k_m2())?;
-    out.set_item("darcy", result.darcy())?;
-    out.set_item("millidarcy", result.millidarcy())?;
-    out.set_item("conductivity_md_ft", result.conductivity_md_ft())?;
-    out.set_item("conductivity_d_cm", result.conductivity_d_cm())?;
-    out.set_item("unit", result.unit.symbol())?;
-    out.set_item("width", result.width)?;
-    out.set_item("porosity", result.porosity)?;
-    out.set_item("node_porosity", result.node_porosity)?;
-    out.set_item("resolution", result.resolution)?;
-    out.set_item("spacing", result.spacing)?;
-    out.set_item("nodes", result.nodes.to_vec())?;
-    out.set_item("fluid_nodes", result.fluid_nodes)?;
-    out.set_item("closed_nodes", result.closed_nodes)?;
-    out.set_item("boundary", result.walls.name())?;
-    out.set_item("sample", result.sample.map(Sample::name))?;
-    out.set_item("window", result.window.map(|w| (w[0], w[1])).to_vec())?;
-    out.set_item("tau", result.tau)?;
-    out.set_item("steps", result.steps)?;
-    out.set_item("seconds", result.seconds)?;
-    out.set_item("mlups", result.mlups)?;
-    out.set_item("reynolds", result.reynolds)?;
-    out.set_item("mach", result.mach)?;
-    out.set_item("bytes", result.bytes)?;
-    if let Some(field) = result.velocity {
-        let [nx, ny, nz] = field.dims;
-        // Stored x fastest; numpy gets (nx, ny, nz, 3) indexed [i, j, k],
-        // written in its own order: one copy, allocated fallibly.
-        let mut flat: Vec<f64> = Vec::new();
-        flat.try_reserve_exact(3 * field.velocity.len()).map_err(|_| {
-            let bytes = (24 * field.velocity.len()) as f64;
-            out_of_memory(py, format!("the velocity field's array needs {bytes:.3e} bytes; the allocation failed"))
-        })?;
-        for i in 0..nx {
-            for j in 0..ny {
-                for k in 0..nz {
-                    flat.extend(field.velocity[i + nx * (j + ny * k)]);
-                }
+/// The keys of an extrapolated result's serialisation that `proppack.FlowResult`
+/// has no field for: the coarse run's own object (the dict keeps its
+/// resolution, `coarse_resolution`) and the extrapolated k in darcy (it
+/// follows from `k_extrapolated`).
+const NOT_IN_FLOW_RESULT: [&str; 2] = ["coarse", "darcy_extrapolated"];
+
+/// A JSON value as the Python value it reads as: `None`, `bool`, `int`,
+/// `float`, `str`, `list`, `dict`.
+fn to_python<'py>(py: Python<'py>, value: &Value) -> PyResult<Bound<'py, PyAny>> {
+    match value {
+        Value::Null => Ok(py.None().into_bound(py)),
+        Value::Bool(b) => b.into_bound_py_any(py),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => u.into_bound_py_any(py),
+            (None, Some(i)) => i.into_bound_py_any(py),
+            // Every other number serde_json holds is an f64, bit for bit.
+            (None, None) => n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py),
+        },
+        Value::String(s) => s.into_bound_py_any(py),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(to_python(py, item)?)?;
+            }
+            Ok(list.into_any())
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (key, item) in map {
+                dict.set_item(key, to_python(py, item)?)?;
+            }
+            Ok(dict.into_any())
+        }
+    }
+}
+
+/// A serialisable result as a dict of plain values.
+fn to_dict<'py>(py: Python<'py>, result: &impl serde::Serialize) -> PyResult<Bound<'py, PyDict>> {
+    let value = serde_json::to_value(result).map_err(|e| invalid_input(py, e.to_string()))?;
+    Ok(to_python(py, &value)?.cast_into::<PyDict>()?)
+}
+
+/// Adds the velocity field to a result's dict: `velocity` as a numpy array
+/// `(nx, ny, nz, 3)`, `velocity_origin`, `velocity_spacing`.
+fn add_velocity(py: Python<'_>, out: &Bound<'_, PyDict>, field: &VelocityField) -> PyResult<()> {
+    let [nx, ny, nz] = field.dims;
+    // Stored x fastest; numpy gets (nx, ny, nz, 3) indexed [i, j, k],
+    // written in its own order: one copy, allocated fallibly.
+    let mut flat: Vec<f64> = Vec::new();
+    flat.try_reserve_exact(3 * field.velocity.len()).map_err(|_| {
+        let bytes = (24 * field.velocity.len()) as f64;
+        out_of_memory(py, format!("the velocity field's array needs {bytes:.3e} bytes; the allocation failed"))
+    })?;
+    for i in 0..nx {
+        for j in 0..ny {
+            for k in 0..nz {
+                flat.extend(field.velocity[i + nx * (j + ny * k)]);
             }
         }
-        let array = Array4::from_shape_vec((nx, ny, nz, 3), flat).map_err(|e| invalid_input(py, e.to_string()))?;
-        out.set_item("velocity", array.into_pyarray(py))?;
-        out.set_item("velocity_origin", field.origin.to_vec())?;
-        out.set_item("velocity_spacing", field.spacing)?;
     }
-    Ok(out)
+    let array = Array4::from_shape_vec((nx, ny, nz, 3), flat).map_err(|e| invalid_input(py, e.to_string()))?;
+    out.set_item("velocity", array.into_pyarray(py))?;
+    out.set_item("velocity_origin", field.origin.to_vec())?;
+    out.set_item("velocity_spacing", field.spacing)?;
+    Ok(())
 }
 
 /// Permeability of a `Packing` (see `proppack.permeability`).
@@ -167,10 +182,13 @@ fn permeability<'py>(
             let result =
                 py.detach(|| flow::permeability_extrapolated(&pack, &options)).map_err(|e| from_core(py, &e))?;
             py.check_signals()?;
-            let out = to_dict(py, result.fine)?;
-            out.set_item("k_extrapolated", result.k)?;
-            out.set_item("error_estimate", result.relative_error)?;
-            out.set_item("coarse_resolution", result.coarse.resolution)?;
+            let out = to_dict(py, &result)?;
+            for key in NOT_IN_FLOW_RESULT {
+                out.del_item(key)?;
+            }
+            if let Some(field) = &result.fine.velocity {
+                add_velocity(py, &out, field)?;
+            }
             return Ok(out);
         }
         let mut failure: Option<PyErr> = None;
@@ -179,7 +197,12 @@ fn permeability<'py>(
         if let Some(err) = failure {
             return Err(err);
         }
-        to_dict(py, result.map_err(|e| from_core(py, &e))?)
+        let result = result.map_err(|e| from_core(py, &e))?;
+        let out = to_dict(py, &result)?;
+        if let Some(field) = &result.velocity {
+            add_velocity(py, &out, field)?;
+        }
+        Ok(out)
     })
 }
 
@@ -204,7 +227,7 @@ fn observe(progress: Option<&Py<PyAny>>, p: FlowProgress, failure: &mut Option<P
     })
 }
 
-/// The core's flow defaults, by keyword.
+/// proppack-flow's defaults, by keyword.
 #[pyfunction]
 fn flow_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let o = FlowOptions::default();

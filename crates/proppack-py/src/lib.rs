@@ -1,8 +1,8 @@
 //! `proppack._proppack`: the Rust half of the Python package.
 //!
-//! It only converts arguments, calls `proppack_core` and hands back numpy
-//! arrays; the user-facing API is the pure-Python package `proppack`
-//! (`python/proppack/`).
+//! It only converts arguments, calls `proppack_core` and `proppack_flow`
+//! and hands back numpy arrays; the user-facing API is the pure-Python
+//! package `proppack` (`python/proppack/`).
 //!
 //! Design: the Python `Packing` is a plain Python class holding numpy arrays
 //! (the state dict of `packing::to_state`), and this module exposes plain
@@ -271,8 +271,8 @@ fn _proppack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("UNIT_NAMES", PyTuple::new(py, LengthUnit::ALL.map(LengthUnit::symbol))?)?;
     m.add("VTK_ENCODING_NAMES", PyTuple::new(py, proppack_core::io::VtkEncoding::NAMES)?)?;
     m.add("AXIS_NAMES", PyTuple::new(py, proppack_core::analysis::Axis::NAMES)?)?;
-    m.add("BOUNDARY_NAMES", PyTuple::new(py, proppack_core::flow::WallTreatment::NAMES)?)?;
-    m.add("SAMPLE_NAMES", PyTuple::new(py, proppack_core::flow::Sample::NAMES)?)?;
+    m.add("BOUNDARY_NAMES", PyTuple::new(py, proppack_flow::WallTreatment::NAMES)?)?;
+    m.add("SAMPLE_NAMES", PyTuple::new(py, proppack_flow::Sample::NAMES)?)?;
     m.add("DEFAULT_VTK_ENCODING", proppack_core::io::VtkEncoding::default().name())?;
     m.add("UNIT_SYMBOLS", LengthUnit::ALL.map(|u| (u.name(), u.symbol())).into_py_dict(py)?)?;
     m.add("MAX_CLASSES", MAX_CLASSES)?;

@@ -4,10 +4,10 @@
 
 use proppack_core::Basis;
 use proppack_core::analysis::Axis;
-use proppack_core::flow::{Sample, WallTreatment};
 use proppack_core::io::VtkEncoding;
 use proppack_core::{ColorBy, View};
 use proppack_core::{ConcentrationUnit, MaterialPreset, TopRule};
+use proppack_flow::{Sample, WallTreatment};
 
 use crate::{proppack, temp};
 

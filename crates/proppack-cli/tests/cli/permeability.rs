@@ -1,8 +1,50 @@
 //! `proppack permeability`: a converged k as text and JSON, the velocity
 //! field file, Ctrl-C (exit 130, no permeability), bad options and
-//! lattices too large for the machine (exit 2).
+//! lattices too large for the machine (exit 2), and exactly the keys of
+//! the result in `--json`.
+
+use proppack_core::{Fracture, Packing, Periodic};
 
 use crate::{proppack, temp};
+
+/// The keys of `--json`: proppack-flow's serialisation of a result, sorted
+/// (its own tests list them too, `crates/proppack-flow/tests/suite/json.rs`,
+/// and the Python dict has the same, `tests/python/test_flow_fields.py`).
+const JSON_KEYS: [&str; 29] = [
+    "axis",
+    "boundary",
+    "bytes",
+    "closed_nodes",
+    "conductivity_d_cm",
+    "conductivity_md_ft",
+    "converged",
+    "darcy",
+    "fluid_nodes",
+    "k",
+    "k_last",
+    "k_m2",
+    "mach",
+    "millidarcy",
+    "mlups",
+    "node_porosity",
+    "nodes",
+    "porosity",
+    "resolution",
+    "reynolds",
+    "sample",
+    "seconds",
+    "spacing",
+    "status",
+    "steps",
+    "tau",
+    "unit",
+    "width",
+    "window",
+];
+
+/// What `--richardson --json` adds to them.
+const RICHARDSON_KEYS: [&str; 5] =
+    ["coarse", "coarse_resolution", "darcy_extrapolated", "error_estimate", "k_extrapolated"];
 
 /// A periodic simple cubic cell (c = 0.216) written by `proppack lattice`.
 fn cell(dir: &std::path::Path) {
@@ -141,4 +183,35 @@ fn buffers_instead_of_the_mirror() {
     assert!(buffers["k"].as_f64().unwrap() > 0.0);
     let run = proppack(dir.path(), &["permeability", "box.vtp", "--sample", "reservoir"]).expect(2);
     assert!(run.stderr.contains("mirror, buffers"), "{}", run.stderr);
+}
+
+/// A slit of gap 1 between plates at x = 0 and x = 1, periodic along y and
+/// z (no spheres), written to `dir/slit.vtp`.
+fn slit(dir: &std::path::Path) {
+    let mut pack = Packing::from_arrays(Fracture::new(1.0, 0.5, 0.5), vec![], vec![]).unwrap();
+    pack.periodic = Periodic([false, true, true]);
+    proppack_core::io::write(&dir.join("slit.vtp"), &pack).unwrap();
+}
+
+/// The keys of a JSON object.
+fn keys(json: &serde_json::Value) -> Vec<&str> {
+    json.as_object().expect("an object").keys().map(String::as_str).collect()
+}
+
+#[test]
+fn the_json_has_exactly_the_keys_of_the_result() {
+    let dir = temp();
+    slit(dir.path());
+    let args = ["permeability", "slit.vtp", "--resolution", "6", "--json", "-q"];
+    let run = proppack(dir.path(), &args).expect(0);
+    assert_eq!(run.stdout.lines().count(), 1, "{}", run.stdout);
+    let json = run.json();
+    assert_eq!(keys(&json), JSON_KEYS);
+    assert_eq!((json["status"].as_str(), json["sample"].as_str()), (Some("converged"), None));
+    let run = proppack(dir.path(), &[&args[..], &["--richardson"]].concat()).expect(0);
+    let json = run.json();
+    let mut expected: Vec<&str> = JSON_KEYS.iter().chain(&RICHARDSON_KEYS).copied().collect();
+    expected.sort_unstable();
+    assert_eq!(keys(&json), expected);
+    assert_eq!(keys(&json["coarse"]), JSON_KEYS);
 }

@@ -17,6 +17,8 @@
 //! - [`permeability()`], [`kozeny_carman`]: Kozeny-Carman permeability and
 //!   fracture conductivity.
 //! - [`porosity_monte_carlo`]: a point-sampling estimate, for comparison.
+//! - [`DARCY_M2`], [`MILLIDARCY_FOOT_M3`], [`DARCY_CENTIMETRE_M3`],
+//!   [`FOOT_M`]: the units of permeability and conductivity in SI.
 //!
 //! ```
 //! use proppack_core::analysis::{analyze, AnalysisOptions};
@@ -32,23 +34,25 @@
 //! ```
 
 pub(crate) mod cells;
-pub mod contacts;
+mod contacts;
 mod loading;
-pub mod monte_carlo;
-pub mod permeability;
-pub mod porosity;
-pub mod region;
-pub mod report;
+mod monte_carlo;
+mod permeability;
+mod porosity;
+mod region;
+mod report;
 pub mod volume;
-pub mod voxel;
+mod voxel;
 
 pub use contacts::{ContactOptions, Contacts, SphereContact, WallContact, contacts};
 pub use loading::{areal_concentration, concentration_window};
 pub use monte_carlo::{MonteCarloEstimate, MonteCarloOptions, porosity_monte_carlo};
-pub use permeability::{Permeability, kozeny_carman, permeability};
+pub use permeability::{
+    DARCY_CENTIMETRE_M3, DARCY_M2, FOOT_M, MILLIDARCY_FOOT_M3, Permeability, kozeny_carman, permeability,
+};
 pub use porosity::{
-    Profile, bulk_porosity, bulk_region, pack_region, porosity, porosity_in, porosity_profile, porosity_profile_in,
-    sauter_mean_diameter, top_of_pack, union_porosity_in,
+    MAX_PROFILE_BINS, Profile, bulk_porosity, bulk_region, pack_region, porosity, porosity_in, porosity_profile,
+    porosity_profile_in, sauter_mean_diameter, top_of_pack, union_porosity_in,
 };
 pub use region::{Axis, Region};
 pub use report::{

@@ -126,7 +126,7 @@ use std::path::Path;
 pub use csv::{read_csv, read_csv_with_sidecar, write_csv};
 pub use lammps::{DEFAULT_DENSITY, LammpsOptions, read_lammps, write_lammps};
 pub use sidecar::{CsvSidecar, SIDECAR};
-pub use vti::write_vti;
+pub use vti::{ImageGrid, write_vti};
 pub use vtk::write_vtp;
 pub use vtk_read::read_vtp;
 pub use vtk_xml::VtkEncoding;

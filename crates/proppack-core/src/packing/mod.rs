@@ -96,14 +96,14 @@ pub fn simulate_with(
     // The packer reads the scene in millimetres, as the same numbers in any
     // unit (`canonical_millimetres`), so that its decisions, exact ties
     // included, do not depend on the unit; a millimetre scene is read as is.
-    let mm = |length: Real| scene.unit.canonical_millimetres(length);
-    let unit_mm = mm(unit);
-    let size = scene.fracture.size().map(|s| mm(s) / unit_mm);
+    let unit_mm = scene.unit.canonical_millimetres(unit);
+    let internal = |length: Real| internal_length(scene.unit, unit_mm, length);
+    let size = scene.fracture.size().map(internal);
     let classes = sizes
         .diameters
         .iter()
         .zip(&sizes.number_fractions)
-        .map(|(&d, &weight)| Class { radius: 0.5 * mm(d) / unit_mm, weight, active: true })
+        .map(|(&d, &weight)| Class { radius: 0.5 * internal(d), weight, active: true })
         .collect();
     let max_count = options.max_particles.unwrap_or(usize::MAX);
     let mut engine = Engine {
@@ -296,11 +296,18 @@ const _: () = assert!(MIN_CONTAINER_COS <= 0.6 && CONTAINMENT_MARGIN >= 1e-7 && 
 /// Radius of the largest spheres, in internal units.
 const MAX_RADIUS: Real = 0.5;
 
+/// The one rule that reads a caller's `length` (in `unit`) in internal
+/// units: as millimetres ([`LengthUnit::canonical_millimetres`]) over the
+/// largest diameter in millimetres, `unit_mm`.
+fn internal_length(unit: LengthUnit, unit_mm: Real, length: Real) -> Real {
+    unit.canonical_millimetres(length) / unit_mm
+}
+
 impl Engine<'_> {
     /// A length of the caller's, in internal units (largest diameters), read
     /// as [`simulate_with`] reads the scene.
     fn internal(&self, length: Real) -> Real {
-        self.scene_unit.canonical_millimetres(length) / self.unit_mm
+        internal_length(self.scene_unit, self.unit_mm, length)
     }
 
     fn len(&self) -> usize {

@@ -1,7 +1,7 @@
 //! The core is built in floors (DESIGN.md, "The house: crates and floors"):
 //! every `crate::` path in a module's code names its own floor or one below,
-//! and no modules import each other in a circle; lib.rs has at most three
-//! public modules. The floor list is read from DESIGN.md, where it is
+//! and no modules import each other in a circle; lib.rs has at most two
+//! public modules (`analysis` and `io`). The floor list is read from DESIGN.md, where it is
 //! written once.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -158,11 +158,11 @@ fn visit(
 fn no_floor_imports_from_a_floor_above_and_no_module_circle() {
     let floors = floors();
     let (modules, reexports) = lib_modules_and_reexports();
-    // One public path per item: at most three public namespaces, the rest
+    // One public path per item: at most two public namespaces, the rest
     // private modules whose items lib.rs re-exports.
     let lib = fs::read_to_string(core_dir().join("src/lib.rs")).unwrap();
     let public: Vec<&str> = code_lines(&lib).filter(|l| l.trim_start().starts_with("pub mod ")).collect();
-    assert!(public.len() <= 3, "more than three public modules in lib.rs: {public:?}");
+    assert!(public.len() <= 2, "more than two public modules in lib.rs: {public:?}");
     // Every module of lib.rs is on exactly one floor, and the list names no other.
     assert_eq!(modules, floors.keys().cloned().collect::<BTreeSet<_>>(), "lib.rs's modules against DESIGN.md's floors");
 

@@ -5,7 +5,6 @@ mod analysis;
 #[cfg(feature = "nalgebra")]
 mod convert;
 mod errors;
-mod flow;
 mod geometry;
 mod hard_cases;
 mod io;

@@ -1,11 +1,11 @@
 //! Packs periodic along the fracture height y (issue 15): valid across the
 //! wrap, exact (the brute-force oracle with images), deterministic, the
-//! bottom layer's rings, bad input, files, analysis and the flow solver.
+//! bottom layer's rings, bad input, files and analysis (the flow solver's
+//! reading of the periodic axis: proppack-flow's tests).
 
 use std::ops::ControlFlow;
 
-use proppack_core::analysis::{self, Axis, ContactOptions, porosity};
-use proppack_core::flow::{FlowOptions, permeability};
+use proppack_core::analysis::{self, ContactOptions, porosity};
 use proppack_core::{
     BottomLayer, CheckOptions, Error, Fracture, Options, Packing, Periodic, Rule, Scene, Sizes, StopReason, Support,
     Wall, check, inspect, io, simulate, simulate_with,
@@ -297,24 +297,6 @@ fn analysis_counts_images_across_the_wrap() {
             }
         }
     }
-}
-
-#[test]
-fn the_flow_solver_treats_y_as_periodic() {
-    // A coarse run along y: the lattice spans the whole periodic height (no
-    // mirrored window, no walls at y = 0 and y = H).
-    let p = pack(&periodic(2.5, 3.0, 3.0, 1.0), &Options::with_seed(1));
-    let options =
-        FlowOptions { axis: Axis::Y, resolution: 4.0, margin: 0.5, max_steps: 2000, ..FlowOptions::default() };
-    let result = permeability(&p, &options).unwrap();
-    assert_eq!(result.window[1], [0.0, 3.0]);
-    assert!((result.nodes[1] as Real * result.spacing - 3.0).abs() < 1e-12, "{:?}", result.nodes);
-    assert!(result.k_last > 0.0);
-    // The walled reading of the same spheres mirrors a window along y.
-    let mut walled = p.clone();
-    walled.periodic = Periodic::NONE;
-    let result = permeability(&walled, &options).unwrap();
-    assert!(result.window[1][0] > 0.0 && result.window[1][1] < 3.0, "{:?}", result.window);
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The permeability of a window framed by free-fluid buffers
-//! ([`super::Sample::Buffers`]).
+//! ([`crate::Sample::Buffers`]).
 //!
 //! The body force `g` drives the whole periodic length, buffers included.
 //! The buffers resist the flow less than the pack, so at steady state the
@@ -22,15 +22,17 @@
 use std::collections::TryReserveError;
 use std::ops::Range;
 
-use crate::math::Real;
+use proppack_core::Real;
 
-use super::d3q19::CS2;
-use super::kernel::{self, Collision, Populations};
-use super::mesh::{Domain, Mesh};
+use crate::collision::Collision;
+use crate::d3q19::CS2;
+use crate::domain::Domain;
+use crate::kernel::{self, Populations};
+use crate::mesh::Mesh;
 
 /// `k` of the window `layers` along `axis`, in lattice units, or the error
 /// of the allocation that failed.
-pub(super) fn window_permeability(
+pub(crate) fn window_permeability(
     mesh: &Mesh,
     domain: &Domain,
     collision: &Collision,

@@ -1,7 +1,7 @@
 //! The D3Q19 velocity set: 19 lattice velocities (rest, 6 faces, 12 edges of
 //! the unit cube) and their weights.
 
-use crate::math::Real;
+use proppack_core::Real;
 
 /// Number of lattice velocities.
 pub(crate) const Q: usize = 19;
@@ -52,6 +52,17 @@ pub(crate) const fn opposite(i: usize) -> usize {
         i - 1
     }
 }
+
+/// [`opposite`] as a table, for directions known only at run time (no branches).
+pub(crate) const OPPOSITE: [usize; Q] = {
+    let mut out = [0; Q];
+    let mut q = 0;
+    while q < Q {
+        out[q] = opposite(q);
+        q += 1;
+    }
+    out
+};
 
 /// Squared speed of sound, `c_s^2 = 1/3`.
 pub(crate) const CS2: Real = 1.0 / 3.0;

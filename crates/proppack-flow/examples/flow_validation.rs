@@ -1,7 +1,7 @@
 //! The flow solver's validation and speed tables for BENCHMARKS.md.
 //!
 //! ```text
-//! cargo run --release -p proppack-core --example flow_validation -- [TABLE...]
+//! cargo run --release -p proppack-flow --example flow_validation -- [TABLE...]
 //! ```
 //!
 //! Tables: `slit` (plane Poiseuille flow between plates off the nodes),
@@ -27,9 +27,9 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 
 use proppack_core::analysis::{Axis, kozeny_carman};
-use proppack_core::flow::{FlowOptions, FlowResult, Sample, WallTreatment, permeability, permeability_with};
 use proppack_core::{CellOptions, Form, unit_cell};
 use proppack_core::{Options, Packing, Periodic, Scene, simulate};
+use proppack_flow::{FlowOptions, FlowResult, Sample, WallTreatment, permeability, permeability_with};
 
 const TREATMENTS: [WallTreatment; 2] = [WallTreatment::Halfway, WallTreatment::Interpolated];
 

@@ -1,6 +1,6 @@
-//! From a [`Packing`] to the box the lattice covers: which axes are periodic,
-//! where the sample window lies, the node spacing, and the spheres with
-//! their periodic and mirror images.
+//! The geometry: from a [`Packing`] to the box the lattice covers, which
+//! axes are periodic, where the sample window lies, the node spacing, and
+//! the spheres with their periodic and mirror images.
 //!
 //! - An axis that is periodic in the pack stays periodic.
 //! - The flow axis, when the pack is walled along it, and the deposition
@@ -14,14 +14,112 @@
 //!   that whole length is periodic; spheres are cut at the window's faces.
 //! - Every other axis ends at no-slip walls: the fracture faces `x = 0` and
 //!   `x = w` always, the side walls `y = 0` and `y = H` of a walled pack.
+//!
+//! The box is a [`Domain`]: node counts and spacing, which axes wrap, where
+//! the walls are, and the spheres as explicit copies (images included),
+//! each clipped to the part of a mirrored window it belongs to.
 
-use crate::analysis::{Region, sauter_mean_diameter, top_of_pack};
-use crate::error::Error;
-use crate::math::Real;
-use crate::pack::Packing;
+use proppack_core::analysis::{Region, sauter_mean_diameter, top_of_pack};
+use proppack_core::{Error, Packing, Point, Real};
 
-use super::mesh::{Domain, Sphere};
-use super::{FlowOptions, Sample, WallTreatment};
+use crate::options::{FlowOptions, Sample};
+use crate::walls;
+
+/// The geometry to mesh: a box `extent` long along each axis (from `faces`
+/// along walled axes, from 0 along periodic ones), spheres in it
+/// (periodic images included, as explicit copies), node spacing and counts.
+#[derive(Debug, Clone)]
+pub(crate) struct Domain {
+    /// Nodes along each axis; node `(i, j, k)` sits at `((i + 1/2) dx, ...)`.
+    pub n: [usize; 3],
+    /// Node spacing.
+    pub dx: Real,
+    /// Axes that wrap around; along the others the box ends at no-slip walls
+    /// `faces` and `faces + extent`.
+    pub periodic: [bool; 3],
+    /// Sides of the box (`n dx` along periodic axes).
+    pub extent: [Real; 3],
+    /// Along walled axes, where the walls are: `faces` and `faces + extent`
+    /// (0 and `extent` unless the nodes are centred between them).
+    pub faces: [Real; 3],
+    /// The spheres, in the domain's coordinates.
+    pub spheres: Vec<Sphere>,
+}
+
+/// A sphere of the domain, solid only inside its clip box: the part of a
+/// mirrored window it belongs to (so that a sphere cut by a mirror plane is
+/// met by its own image there, and nothing else).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sphere {
+    /// Centre.
+    pub c: Point,
+    /// Radius.
+    pub r: Real,
+    /// Low corner of the clip box (`-inf` where unclipped).
+    pub lo: [Real; 3],
+    /// High corner of the clip box (`+inf` where unclipped).
+    pub hi: [Real; 3],
+}
+
+impl Sphere {
+    /// An unclipped sphere.
+    pub(crate) fn new(c: Point, r: Real) -> Sphere {
+        Sphere { c, r, lo: [Real::NEG_INFINITY; 3], hi: [Real::INFINITY; 3] }
+    }
+
+    /// The sphere moved by `shift` along `axis`, clip box and all.
+    pub(crate) fn shifted(mut self, axis: usize, shift: Real) -> Sphere {
+        self.c[axis] += shift;
+        self.lo[axis] += shift;
+        self.hi[axis] += shift;
+        self
+    }
+
+    /// The part of the sphere's box inside its clip box along `axis`.
+    pub(crate) fn span(&self, axis: usize) -> (Real, Real) {
+        ((self.c[axis] - self.r).max(self.lo[axis]), (self.c[axis] + self.r).min(self.hi[axis]))
+    }
+
+    /// Whether `p` lies in the clip box.
+    pub(crate) fn clips(&self, p: Point) -> bool {
+        (0..3).all(|a| p[a] >= self.lo[a] && p[a] <= self.hi[a])
+    }
+}
+
+impl Domain {
+    /// The node at integer offset `d` from node `at`, wrapped along periodic
+    /// axes, as a dense index, with the number of times it wrapped around
+    /// `axis` (-1, 0 or 1); `None` outside the box.
+    #[inline]
+    pub(crate) fn neighbour(&self, at: [usize; 3], d: [i32; 3], axis: usize) -> Option<(usize, i32)> {
+        let mut out = [0usize; 3];
+        let mut wrapped = 0;
+        for a in 0..3 {
+            let n = self.n[a] as i64;
+            let mut x = at[a] as i64 + i64::from(d[a]);
+            // Links are one node long: at most one period away.
+            let turn = i32::from(x >= n) - i32::from(x < 0);
+            if turn != 0 {
+                if !self.periodic[a] {
+                    return None;
+                }
+                x -= i64::from(turn) * n;
+            }
+            if a == axis {
+                wrapped = turn;
+            }
+            out[a] = x as usize;
+        }
+        Some((out[0] + self.n[0] * (out[1] + self.n[1] * out[2]), wrapped))
+    }
+
+    /// The node `(i, j, k)` of a dense index.
+    #[inline]
+    pub(crate) fn node_at(&self, dense: usize) -> [usize; 3] {
+        let [n0, n1, _] = self.n;
+        [dense % n0, (dense / n0) % n1, dense / (n0 * n1)]
+    }
+}
 
 /// What the lattice does along one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,7 +238,7 @@ pub(crate) fn setup(pack: &Packing, options: &FlowOptions) -> Result<Setup, Erro
                 window_layers = Some(layers..layers.saturating_add(m));
             }
             Bound::Walls => {
-                let (nodes, first) = wall_nodes(size[a] / dx, options.walls);
+                let (nodes, first) = walls::wall_nodes(size[a] / dx, options.walls);
                 n[a] = nodes;
                 extent[a] = size[a];
                 // Domain coordinates put node i at (i + 1/2) dx: move them
@@ -216,29 +314,6 @@ pub(crate) fn setup(pack: &Packing, options: &FlowOptions) -> Result<Setup, Erro
     })
 }
 
-/// The nodes across a gap of `gap` spacings between two no-slip walls, and
-/// the distance of the first node from the first wall (in spacings).
-///
-/// Halfway bounce-back puts each wall half a spacing beyond the last node,
-/// so the nodes start half a spacing from the first wall and their number is
-/// the gap rounded to whole nodes. Interpolated walls see the true gap: the
-/// nodes are centred in it, `gap` rounded down of them, so that both walls
-/// sit at a fraction `q = (1 + frac(gap)) / 2` in `[1/2, 1)` of their links,
-/// where the rule for plane walls is exact ([`super::mesh::plane_weights`]).
-pub(crate) fn wall_nodes(gap: Real, walls: WallTreatment) -> (usize, Real) {
-    match walls {
-        WallTreatment::Halfway => (((gap - 0.5).ceil() as usize).max(1), 0.5),
-        WallTreatment::Interpolated => {
-            // A gap meant to be whole (0.1 / (0.1 / 11) = 10.999999999999998)
-            // is whole: its walls sit halfway, not a node's width apart.
-            let whole = gap.round();
-            let gap = if (gap - whole).abs() <= 1e-9 * whole { whole } else { gap };
-            let nodes = (gap.floor() as usize).max(1);
-            (nodes, 0.5 * (gap - nodes as Real + 1.0))
-        }
-    }
-}
-
 /// The node spacing nearest `wanted` that fits a whole number of nodes into
 /// every periodic side.
 fn spacing(bounds: &[Bound; 3], size: [Real; 3], axis: usize, wanted: Real) -> Result<Real, Error> {
@@ -258,27 +333,4 @@ fn spacing(bounds: &[Bound; 3], size: [Real; 3], axis: usize, wanted: Real) -> R
         }
     }
     Ok(dx)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn nodes_between_walls() {
-        // Halfway: the gap rounded to whole nodes, the first half a spacing in.
-        assert_eq!(wall_nodes(8.4, WallTreatment::Halfway), (8, 0.5));
-        assert_eq!(wall_nodes(8.6, WallTreatment::Halfway), (9, 0.5));
-        // Interpolated: centred, both faces at q = (1 + frac) / 2.
-        let (n, first) = wall_nodes(8.6, WallTreatment::Interpolated);
-        assert_eq!(n, 8);
-        assert!((first - 0.8).abs() < 1e-12);
-        assert_eq!(wall_nodes(8.0, WallTreatment::Interpolated), (8, 0.5));
-        // A whole gap that rounding put a hair below is whole.
-        let gap = 0.1 / (0.1 / 11.0);
-        assert!(gap < 11.0);
-        assert_eq!(wall_nodes(gap, WallTreatment::Interpolated), (11, 0.5));
-        // A gap under one spacing still holds a node.
-        assert_eq!(wall_nodes(0.6, WallTreatment::Interpolated).0, 1);
-    }
 }

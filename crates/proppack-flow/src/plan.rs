@@ -7,13 +7,21 @@
 
 use std::collections::TryReserveError;
 
-use crate::error::Error;
-use crate::math::Real;
+use proppack_core::{Error, Real};
 
-use super::d3q19::Q;
-use super::domain::Setup;
-use super::mesh::{self, BLOCK, Export, Link, TILE};
-use super::{BYTES_PER_FLUID_NODE, FlowOptions, WallTreatment};
+use crate::d3q19::Q;
+use crate::domain::Setup;
+use crate::layout::{BLOCK, TILE, slot};
+use crate::options::{FlowOptions, WallTreatment};
+use crate::walls::distance::{self, BYTES_PER_GRID_CELL};
+use crate::walls::{Export, Link};
+
+/// Bytes per fluid node: one population array (in-place streaming), the
+/// streaming table, the node index. Each interpolated wall link adds 24
+/// more (about 20 per fluid node at 12 nodes per diameter), a link into a
+/// plane wall 52 (its value from the node behind, double-buffered, and
+/// the hand-over entry), and the per-tile indices about 1.
+pub const BYTES_PER_FLUID_NODE: usize = Q * 8 + 18 * 4 + 4;
 
 /// Most fluid nodes a lattice may hold, 226,050,048: the streaming table
 /// stores the population slots as `u32`, and populations are stored in
@@ -27,8 +35,8 @@ pub const MAX_FLUID_NODES: usize = u32::MAX as usize / (Q * BLOCK) * BLOCK;
 pub const MAX_BOX_NODES: usize = (u32::MAX as usize).saturating_add(1);
 
 const _: () = {
-    assert!(mesh::slot(MAX_FLUID_NODES - 1, Q - 1) <= u32::MAX as usize);
-    assert!(mesh::slot(MAX_FLUID_NODES + BLOCK - 1, Q - 1) > u32::MAX as usize);
+    assert!(slot(MAX_FLUID_NODES - 1, Q - 1) <= u32::MAX as usize);
+    assert!(slot(MAX_FLUID_NODES + BLOCK - 1, Q - 1) > u32::MAX as usize);
     assert!((Q - 1) * MAX_FLUID_NODES <= u32::MAX as usize);
 };
 
@@ -96,7 +104,7 @@ pub(crate) fn plan(setup: &Setup, options: &FlowOptions, porosity: Real) -> Plan
     let fluid_count = (pore_share * count).ceil();
     let fluid = fluid_count as usize;
     let mut bytes = count * BYTES_PER_BOX_NODE as Real
-        + mesh::grid_cells(domain) as Real * mesh::BYTES_PER_GRID_CELL as Real
+        + distance::grid_cells(domain) as Real * BYTES_PER_GRID_CELL as Real
         + fluid_count * (BYTES_PER_FLUID_NODE + MESH_BYTES_PER_FLUID_NODE) as Real;
     if options.walls == WallTreatment::Interpolated {
         let resolution = setup.diameter / domain.dx;
@@ -226,17 +234,19 @@ pub(crate) fn push<T>(to: &mut Vec<T>, item: T) -> Result<(), TryReserveError> {
 
 #[cfg(test)]
 mod tests {
+    use proppack_core::analysis::union_porosity_in;
+    use proppack_core::{Fracture, Options, Packing, Periodic, Scene, simulate};
+
     use super::*;
-    use crate::analysis::union_porosity_in;
-    use crate::flow::{FlowResult, domain, permeability};
-    use crate::{Options, Packing, Scene, simulate};
+    use crate::domain;
+    use crate::{FlowResult, permeability};
 
     /// A fracture pack of about 60 spheres of diameter 1 (walled along x and y).
     fn small_pack() -> Packing {
         simulate(&Scene::new(3.0, 3.0, 6.0, 1.0), &Options::with_seed(1)).unwrap()
     }
 
-    /// The plan of `pack`'s lattice for `options`, as [`super::super::run`] makes it.
+    /// The plan of `pack`'s lattice for `options`, as a run makes it.
     fn plan_of(pack: &Packing, options: &FlowOptions) -> Plan {
         let setup = domain::setup(pack, options).unwrap();
         let porosity = union_porosity_in(pack, &setup.region).unwrap();
@@ -297,8 +307,8 @@ mod tests {
     fn fluid_nodes_above_the_index_limit_are_refused_in_a_box_that_fits() {
         // A slit (no spheres: every node fluid) of 256 x 1024 x 1024 nodes
         // fits the box's indices, not the slots of its 268 million fluid nodes.
-        let mut slit = Packing::from_arrays(crate::Fracture::new(1.0, 4.0, 4.0), vec![], vec![]).unwrap();
-        slit.periodic = crate::Periodic([false, true, true]);
+        let mut slit = Packing::from_arrays(Fracture::new(1.0, 4.0, 4.0), vec![], vec![]).unwrap();
+        slit.periodic = Periodic([false, true, true]);
         let options = FlowOptions { resolution: 256.0, node_limit: usize::MAX, ..FlowOptions::default() };
         let plan = plan_of(&slit, &options);
         assert_eq!((plan.nodes, plan.fluid), (1 << 28, 1 << 28));
