@@ -1,5 +1,5 @@
 //! What every target does with one input; `fuzz_corpus_replays_without_panics`
-//! in crates/proppack-core/tests/suite/io.rs does the same for the committed corpus.
+//! in crates/proppack-core/tests/suite/io_hostile.rs does the same for the committed corpus.
 
 use proppack_core::Fracture;
 use proppack_core::io::{self, Format, ReadOptions, VtkEncoding, WriteOptions};

@@ -17,10 +17,10 @@ __all__ = ["FlowResult", "permeability", "FLOW_DEFAULTS"]
 
 #: The core's defaults of every flow option (``axis``, ``resolution``,
 #: ``boundary``, ``tau``, ``tolerance``, ``max_steps``, ``margin``,
-#: ``sample``, ``buffer``, ``node_limit``); options left as ``None`` take these.
+#: ``sample``, ``buffer``, ``node_limit``, ``storage``); options left as ``None`` take these.
 FLOW_DEFAULTS = dict(_proppack.flow_defaults())
 
-FlowProgressCallback = Callable[[int, int, float, float], Any]
+FlowProgressCallback = Callable[[int, int, float, float, Optional[int]], Any]
 
 @dataclasses.dataclass(frozen=True, repr=False)
 class FlowResult(Result):
@@ -58,6 +58,8 @@ class FlowResult(Result):
     """Fluid nodes left out: closed pockets and pore space not connected across the window
     along the axis, at rest in the steady state (counted in ``node_porosity``)."""
     boundary: str
+    storage: str
+    """The precision the populations were stored in: ``"f32"`` or ``"f64"``."""
     sample: Optional[str]
     """How the window along the flow was made periodic: ``"mirror"`` or
     ``"buffers"``; ``None`` when the pack is periodic along the flow."""
@@ -176,6 +178,7 @@ def permeability(
     sample: Optional[str] = None,
     buffer: Optional[float] = None,
     node_limit: Optional[int] = None,
+    storage: Optional[str] = None,
     threads: Optional[int] = None,
     velocity: bool = False,
     richardson: bool = False,
@@ -231,6 +234,12 @@ def permeability(
     buffer : float, optional
         With ``sample="buffers"``: the length of the layers of free fluid, in
         Sauter diameters (default ``FLOW_DEFAULTS["buffer"]``).
+    storage : "f32" or "f64", optional
+        The precision of the populations stored between steps (default
+        ``FLOW_DEFAULTS["storage"]``, ``"f64"``; ``"f32"`` needs 30 % less
+        memory and gives a ``k`` within 1e-5 of ``"f64"``'s, but cannot
+        converge below a tolerance of about 1e-8; the arithmetic is fp64
+        either way); ``result.storage`` says which was used.
     threads : int, optional
         Worker threads (default: one per core); results do not depend on it.
     velocity : bool
@@ -238,11 +247,15 @@ def permeability(
     richardson : bool
         Also run at 2/3 of the resolution and extrapolate (second order):
         ``result.k_extrapolated`` and ``result.error_estimate``. The
-        resolution must then be at least 6; the two runs report no progress.
+        resolution must then be at least 6.
     progress : bool or callable
         ``True`` draws a bar on stderr (``None``, the default: when stderr is
         a terminal; ``False``: never); a callable gets
-        ``(step, max_steps, residual, tolerance)`` every few milliseconds.
+        ``(step, max_steps, residual, tolerance, expected_steps)`` every few
+        milliseconds (``expected_steps``: the step at which the residual's
+        trend reaches the tolerance, ``None`` until it falls steadily); with
+        ``richardson=True`` both runs report, one after the other, and
+        Ctrl-C stops both.
 
     Returns
     -------
@@ -298,6 +311,7 @@ def permeability(
             sample=sample,
             buffer=buffer,
             node_limit=node_limit,
+            storage=storage,
             threads=threads,
             velocity=velocity,
             richardson=richardson,

@@ -51,15 +51,36 @@ class _PlainBar(_Line):
 
 
 class FlowBar(_Line):
-    """The flow solver's line: steps against the cap, residual against the tolerance."""
+    """The flow solver's line: steps, the residual against the tolerance, and the time left.
 
-    def __call__(self, step: int, max_steps: int, residual: float, tolerance: float) -> None:
-        elapsed = self._due()
-        if elapsed is None:
+    The time left comes from the step at which the residual's trend reaches
+    the tolerance (``expected_steps``, from the solver); until the residual
+    falls steadily there is none. A second run (``richardson=True``)
+    starts a new count.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._run_start = self._start
+        self._last_step = -1
+
+    def __call__(
+        self, step: int, max_steps: int, residual: float, tolerance: float, expected_steps: Optional[int] = None
+    ) -> None:
+        if step < self._last_step:
+            self._run_start = time.monotonic()  # the next run of a pair
+        self._last_step = step
+        if self._due() is None:
             return
+        elapsed = max(time.monotonic() - self._run_start, 1e-9)
+        rate = step / elapsed
+        if expected_steps is not None and rate > 0:
+            left = f"about {max(expected_steps - step, 0) / rate:,.0f} s left (step ~{expected_steps:,})"
+        else:
+            left = f"no estimate yet (at most {max_steps:,} steps)"
         self._draw(
-            f"proppack flow: step {step:,}/{max_steps:,}, residual {residual:.2e} (tolerance {tolerance:.0e}),"
-            f" {step / elapsed:,.0f} steps/s   "
+            f"proppack flow: step {step:,}, residual {residual:.2e} (tolerance {tolerance:.0e}),"
+            f" {rate:,.0f} steps/s, {left}   "
         )
 
 

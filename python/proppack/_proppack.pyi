@@ -51,6 +51,7 @@ VTK_ENCODING_NAMES: Tuple[str, ...]
 AXIS_NAMES: Tuple[str, ...]
 BOUNDARY_NAMES: Tuple[str, ...]
 SAMPLE_NAMES: Tuple[str, ...]
+STORAGE_NAMES: Tuple[str, ...]
 DEFAULT_VTK_ENCODING: str
 UNIT_SYMBOLS: Dict[str, str]
 CONCENTRATION_UNIT_NAMES: Tuple[str, ...]
@@ -228,10 +229,11 @@ def permeability(
     sample: Optional[str],
     buffer: Optional[_Real],
     node_limit: Optional[int],
+    storage: Optional[str],
     threads: Optional[int],
     velocity: bool,
     richardson: bool,
-    progress: Optional[Callable[[int, int, float, float], Any]],
+    progress: Optional[Callable[[int, int, float, float, Optional[int]], Any]],
 ) -> Dict[str, Any]:
     """The flow solver's result as a dict (``proppack.FlowResult``'s fields; ``velocity`` a numpy array when asked)."""
 

@@ -126,7 +126,8 @@ def test_a_step_cap_gives_no_permeability():
 def test_progress_callback_and_exceptions_stop_the_run():
     calls = []
     proppack.permeability(slit(), resolution=8, progress=lambda *args: calls.append(args))
-    assert calls and all(len(c) == 4 for c in calls)
+    assert calls and all(len(c) == 5 for c in calls)
+    assert all(c[4] is None or c[0] <= c[4] <= c[1] for c in calls), calls
 
     def fail(*args):
         raise RuntimeError("stop here")
@@ -258,3 +259,34 @@ def test_buffers_instead_of_the_mirror():
         proppack.permeability(walled, sample="reservoir")
     with pytest.raises(proppack.InvalidInputError, match="buffer -1 is invalid"):
         proppack.permeability(walled, sample="buffers", buffer=-1)
+
+
+def test_both_runs_of_richardson_report_progress_and_stop_on_an_exception():
+    calls = []
+    result = proppack.permeability(proppack.lattice("sc"), resolution=9, richardson=True, progress=lambda *a: calls.append(a))
+    assert result.converged and result.error_estimate is not None
+    # Two runs, one after the other: the step count starts again.
+    restarts = sum(1 for before, after in zip(calls, calls[1:]) if after[0] < before[0])
+    assert restarts == 1, [c[0] for c in calls]
+    seen = []
+
+    def stop_in_the_first_run(step, *rest):
+        seen.append(step)
+        if step >= 20:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        proppack.permeability(proppack.lattice("sc"), resolution=9, richardson=True, progress=stop_in_the_first_run)
+    assert seen[-1] >= 20 and all(b <= a for b, a in zip(seen, seen[1:])), "the second run never started"
+
+
+def test_the_flow_bar_shows_the_time_left_from_the_trend(capsys):
+    from proppack._progress import FlowBar
+
+    bar = FlowBar()
+    bar(0, 1000, 1.0, 1e-5, None)
+    assert "no estimate yet (at most 1,000 steps)" in capsys.readouterr().err
+    bar._last_draw = -1.0
+    bar(400, 1000, 1e-4, 1e-5, 600)
+    assert "s left (step ~600)" in capsys.readouterr().err
+

@@ -50,6 +50,7 @@ def raw(pack, **options):
         sample=None,
         buffer=None,
         node_limit=None,
+        storage=None,
         threads=None,
         velocity=False,
         richardson=False,

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use proppack_core::analysis::{Axis, DEFAULT_BULK_MARGIN_DIAMETERS};
 use proppack_core::io::VtkEncoding;
 use proppack_flow::{
-    self as flow, DEFAULT_RESOLUTION, Extrapolated, FlowOptions, FlowResult, FlowStatus, Sample, WallTreatment,
+    self as flow, DEFAULT_RESOLUTION, Extrapolated, FlowOptions, FlowResult, FlowStatus, Sample, Storage, WallTreatment,
 };
 
 use crate::errors::{CliError, EXIT_INTERRUPTED, stdout_error};
@@ -61,8 +61,12 @@ pub struct Args {
     /// Run a second time at 2/3 of the resolution and extrapolate (second
     /// order): k at both resolutions, the extrapolated k and the estimated
     /// error of the fine run.
-    #[arg(long, conflicts_with_all = ["field", "stop_after"])]
+    #[arg(long, conflicts_with = "field")]
     richardson: bool,
+    /// The precision of the stored populations: f64, or f32 (30 % less
+    /// memory, k within 1e-5 of f64's); the arithmetic is f64 either way.
+    #[arg(long, value_name = "f32|f64", value_parser = values::STORAGE, default_value = Storage::default().name())]
+    storage: Storage,
     /// Refuse lattices above this many nodes.
     #[arg(long, value_parser = values::count(1, u64::MAX), default_value_t = flow::DEFAULT_NODE_LIMIT as u64)]
     node_limit: u64,
@@ -100,6 +104,7 @@ impl Args {
             sample: self.sample,
             buffer: self.buffer,
             node_limit: to_usize(self.node_limit),
+            storage: self.storage,
             threads: self.threads.map(to_usize),
             keep_velocity: self.field.is_some(),
             ..FlowOptions::default()
@@ -151,8 +156,8 @@ pub fn run(args: &Args) -> Result<ExitCode, CliError> {
     }
 }
 
-/// `--richardson`: two runs (no progress bar: Ctrl-C stops the process), then
-/// both results and the extrapolation.
+/// `--richardson`: two runs, each with its progress bar (Ctrl-C stops
+/// them), then both results and the extrapolation.
 fn richardson(pack: &proppack_core::Packing, options: &FlowOptions, args: &Args) -> Result<ExitCode, CliError> {
     if !args.quiet {
         eprintln!(
@@ -161,7 +166,33 @@ fn richardson(pack: &proppack_core::Packing, options: &FlowOptions, args: &Args)
             values::show(options.resolution / 1.5)
         );
     }
-    let e = flow::permeability_extrapolated(pack, options)?;
+    progress::install_interrupt_handler();
+    // One bar a run, the second made when its run starts; once a run is
+    // stopped (Ctrl-C), the next stops at its first look.
+    let mut monitor: Option<(usize, Monitor)> = None;
+    let mut stopped = false;
+    let e = flow::permeability_extrapolated_with(pack, options, |run, p| {
+        if stopped {
+            return std::ops::ControlFlow::Break(());
+        }
+        if monitor.as_ref().is_none_or(|(shown, _)| *shown != run) {
+            if let Some((_, done)) = monitor.take() {
+                done.finish();
+            }
+            monitor = Some((run, Monitor::flow(!args.quiet, args.stop_after.map(to_usize))));
+        }
+        let flow = monitor.as_ref().map_or(std::ops::ControlFlow::Continue(()), |(_, m)| m.observe_flow(p));
+        stopped = flow.is_break();
+        flow
+    });
+    if let Some((_, done)) = monitor {
+        done.finish();
+    }
+    let e = e?;
+    if e.fine.status == FlowStatus::Interrupted || e.coarse.status == FlowStatus::Interrupted {
+        eprintln!("interrupted after {} + {} steps: no permeability", e.fine.steps, e.coarse.steps);
+        return Ok(ExitCode::from(EXIT_INTERRUPTED));
+    }
     let mut out = std::io::stdout().lock();
     if args.json {
         writeln!(out, "{}", e.to_json()).map_err(|err| stdout_error(&err))?;

@@ -60,12 +60,14 @@ impl Monitor {
         )
     }
 
-    /// A monitor of a flow run: steps against the cap, and the residual.
+    /// A monitor of a flow run: steps against the step at which the
+    /// residual's trend reaches the tolerance (the cap until there is a
+    /// trend), and the residual.
     pub fn flow(show_bar: bool, stop_after: Option<usize>) -> Self {
         Self::with_template(
             show_bar,
             stop_after,
-            "{spinner} {elapsed_precise} [{wide_bar}] step {human_pos}/{human_len}, {msg}, {rate}, ETA {eta} (at most)",
+            "{spinner} {elapsed_precise} [{wide_bar}] step {human_pos}/~{human_len}, {msg}, {rate}, ETA {eta}",
         )
     }
 
@@ -98,9 +100,11 @@ impl Monitor {
 
     /// The flow solver's observer (`stop_after` counts steps).
     pub fn observe_flow(&self, progress: proppack_flow::FlowProgress) -> ControlFlow<()> {
-        self.bar.set_length(progress.max_steps as u64);
+        let basis = if progress.expected_steps.is_some() { "" } else { ", the step cap until the residual falls" };
+        self.bar.set_length(progress.expected_steps.unwrap_or(progress.max_steps) as u64);
         self.bar.set_position(progress.step as u64);
-        self.bar.set_message(format!("residual {:.1e} (tolerance {:.0e})", progress.residual, progress.tolerance));
+        self.bar
+            .set_message(format!("residual {:.1e} (tolerance {:.0e}{basis})", progress.residual, progress.tolerance));
         let test_stop = self.stop_after.is_some_and(|n| progress.step >= n);
         if stop_requested() || test_stop { ControlFlow::Break(()) } else { ControlFlow::Continue(()) }
     }

@@ -91,6 +91,9 @@ pub const AXIS: Named<proppack_core::analysis::Axis> = Named(|s| proppack_core::
 /// `--boundary`: the core's wall-treatment names.
 pub const BOUNDARY: Named<proppack_flow::WallTreatment> = Named(|s| proppack_flow::WallTreatment::parse("boundary", s));
 
+/// `--storage`: the flow solver's names of the populations' precision.
+pub const STORAGE: Named<proppack_flow::Storage> = Named(|s| proppack_flow::Storage::parse("storage", s));
+
 /// `--sample`: the core's names of the ways to make a flow window periodic.
 pub const SAMPLE: Named<proppack_flow::Sample> = Named(|s| proppack_flow::Sample::parse("sample", s));
 

@@ -20,7 +20,8 @@
 //! in a 5 d window at 6-24 nodes per d: the resolution study), `convergence` (the error of stopping at
 //! each tolerance, against runs converged to 1e-8; `convergence fracture`: its random-fracture rows
 //! only). No argument: all but
-//! `default`, `samples`, `anisotropy`, `convergence` and `tau-steps` (the long ones).
+//! `default`, `samples`, `anisotropy`, `convergence`, `tau-steps` and `storage` (the long ones; `storage`:
+//! fp32 against fp64 populations, speed and the converged k).
 
 use std::fmt::Write as _;
 use std::ops::ControlFlow;
@@ -29,7 +30,7 @@ use std::time::Instant;
 use proppack_core::analysis::{Axis, kozeny_carman};
 use proppack_core::{CellOptions, Form, unit_cell};
 use proppack_core::{Options, Packing, Periodic, Scene, simulate};
-use proppack_flow::{FlowOptions, FlowResult, Sample, WallTreatment, permeability, permeability_with};
+use proppack_flow::{FlowOptions, FlowResult, Sample, Storage, WallTreatment, permeability, permeability_with};
 
 const TREATMENTS: [WallTreatment; 2] = [WallTreatment::Halfway, WallTreatment::Interpolated];
 
@@ -420,6 +421,53 @@ fn speed() {
     }
 }
 
+/// fp32 against fp64 populations: the speed of the `speed` cases, and the
+/// converged k of a periodic cell and of a walled random pack, each against
+/// fp64's.
+fn storage() {
+    println!("\n### Storage: fp32 against fp64 populations\n");
+    println!("| case | storage | threads | fluid nodes | steps | MLUPS | bytes/fluid node | k | vs f64 |");
+    println!("| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let sc = cell(Form::Cubic, 0.216, 7);
+    let scene = simulate(&Scene::default(), &Options::with_seed(1)).expect("pack");
+    let one = cell(Form::Cubic, 0.216, 1);
+    let random = simulate(&Scene::new(3.0, 3.0, 7.0, 1.0), &Options::with_seed(1)).expect("pack");
+    let timed = |name: &str, pack: &Packing, base: &FlowOptions| {
+        let mut reference = None;
+        for threads in [1, 2] {
+            for storage in [Storage::F64, Storage::F32] {
+                let options = FlowOptions { storage, threads: Some(threads), ..base.clone() };
+                let r = permeability(pack, &options).expect("run");
+                let k = r.k.unwrap_or(r.k_last);
+                let vs = reference.map_or(String::new(), |k64: f64| format!("{:+.2e}", k / k64 - 1.0));
+                if storage == Storage::F64 {
+                    reference = Some(k);
+                }
+                println!(
+                    "| {name} | {} | {threads} | {} | {} | {:.1} | {:.0} | {k:.6e} | {vs} |",
+                    storage.name(),
+                    r.fluid_nodes,
+                    r.steps,
+                    r.mlups,
+                    r.bytes as f64 / r.fluid_nodes as f64
+                );
+            }
+        }
+    };
+    let steps = |n| FlowOptions { resolution: 12.0, max_steps: n, ..FlowOptions::default() };
+    timed("SC c = 0.216, 7^3 cells, 12 per d, 300 steps", &sc, &steps(300));
+    timed("default scene, 6 per d, 100 steps", &scene, &FlowOptions { resolution: 6.0, ..steps(100) });
+    timed("SC c = 0.216 cell, 12 per d, converged", &one, &FlowOptions { resolution: 12.0, ..FlowOptions::default() });
+    let mut slit = Packing::from_arrays(proppack_core::Fracture::new(1.0, 0.25, 0.25), vec![], vec![]).expect("slit");
+    slit.periodic = Periodic([false, true, true]);
+    let slow = FlowOptions { resolution: 8.0, tau: Some(0.55), tolerance: 1e-7, ..FlowOptions::default() };
+    timed("slit, 8 nodes across, tau 0.55, tolerance 1e-7", &slit, &slow);
+    for tolerance in [1e-5, 1e-7] {
+        let options = FlowOptions { resolution: 12.0, tolerance, ..FlowOptions::default() };
+        timed(&format!("3 x 3 x 7 d random pack, 12 per d, tolerance {tolerance:e}"), &random, &options);
+    }
+}
+
 /// The default scene's sample window for the resolution study: 5 d of the
 /// bulk around mid-length (z in [8.5, 11.5] mm), mirrored, with the full
 /// cross-section (fracture faces and side walls): a tenth of the bulk
@@ -605,6 +653,9 @@ fn main() {
             .collect();
         let all = [(Axis::Z, 8.0), (Axis::Y, 8.0), (Axis::Z, 12.0), (Axis::Y, 12.0)];
         anisotropy(if runs.is_empty() { &all } else { &runs });
+    }
+    if args.iter().any(|a| a == "storage") {
+        storage();
     }
     if args.iter().any(|a| a == "convergence") {
         convergence(!args.iter().any(|a| a == "fracture"));

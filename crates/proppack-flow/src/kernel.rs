@@ -24,15 +24,16 @@
 //! moves, and the steps are ordered by rayon's joins.
 
 use std::collections::TryReserveError;
-use std::sync::atomic::AtomicU64;
+use std::sync::atomic::{AtomicU32, AtomicU64};
 
 use proppack_core::Real;
 use rayon::prelude::*;
 
 use crate::collision::{Collision, Rates, collide, post_velocity};
 use crate::d3q19::{Q, opposite};
-use crate::layout::{BLOCK, TILE, Tile, load, store, zeros};
+use crate::layout::{BLOCK, Slot, TILE, Tile, load, store, zeros};
 use crate::mesh::Mesh;
+use crate::options::Storage;
 use crate::plan::with_capacity;
 use crate::walls::{StepWalls, WallState};
 
@@ -40,7 +41,7 @@ use crate::walls::{StepWalls, WallState};
 /// between steps.
 pub(crate) struct Populations {
     /// `[block][q][lane]`, the bits of `h`.
-    pop: Vec<AtomicU64>,
+    pop: Store,
     /// The wall links' saved values.
     walls: WallState,
     /// Steps done; even: the next step is an even one.
@@ -51,14 +52,22 @@ pub(crate) struct Populations {
 
 impl Populations {
     /// The fluid at rest, or the error of an allocation that failed.
-    pub(crate) fn new(mesh: &Mesh) -> Result<Populations, TryReserveError> {
-        Ok(Populations { pop: zeros(mesh.population_len())?, walls: WallState::new(&mesh.walls)?, steps: 0, leak: 0.0 })
+    pub(crate) fn new(mesh: &Mesh, storage: Storage) -> Result<Populations, TryReserveError> {
+        let len = mesh.population_len();
+        let pop = match storage {
+            Storage::F32 => Store::F32(zeros(len)?),
+            Storage::F64 => Store::F64(zeros(len)?),
+        };
+        Ok(Populations { pop, walls: WallState::new(&mesh.walls)?, steps: 0, leak: 0.0 })
     }
 
     /// Bytes held.
     pub(crate) fn bytes(&self) -> usize {
-        let slots = self.pop.len() + self.walls.slots();
-        slots * std::mem::size_of::<AtomicU64>()
+        let populations = match &self.pop {
+            Store::F32(pop) => pop.len() * std::mem::size_of::<AtomicU32>(),
+            Store::F64(pop) => pop.len() * std::mem::size_of::<AtomicU64>(),
+        };
+        populations + self.walls.slots() * std::mem::size_of::<AtomicU64>()
     }
 
     /// One time step (stream, rebuild the wall populations, collide).
@@ -83,21 +92,10 @@ impl Populations {
         let parity = self.steps % 2;
         let walls = self.walls.step(parity);
         let refill = if mesh.fluid == 0 { 0.0 } else { -self.leak / mesh.fluid as Real };
-        let leaks: Vec<Real> = if self.steps % 2 == 0 {
-            self.pop
-                .par_chunks_mut(Q * BLOCK)
-                .enumerate()
-                .map(|(block, chunk)| {
-                    let chunk: &mut [AtomicU64; Q * BLOCK] = chunk.try_into().expect("whole blocks");
-                    even_block(mesh, &rates, &walls, refill, block, chunk)
-                })
-                .collect()
-        } else {
-            let pop = &self.pop;
-            (0..mesh.fluid.div_ceil(BLOCK))
-                .into_par_iter()
-                .map(|block| odd_block(mesh, &rates, &walls, refill, block, pop))
-                .collect()
+        let even = self.steps % 2 == 0;
+        let leaks = match &mut self.pop {
+            Store::F32(pop) => sweep(pop, even, mesh, &rates, &walls, refill),
+            Store::F64(pop) => sweep(pop, even, mesh, &rates, &walls, refill),
         };
         self.leak = leaks.iter().sum();
         self.steps += 1;
@@ -113,17 +111,51 @@ impl Populations {
     /// The post-collision populations of `node` after the last step.
     #[inline]
     pub(crate) fn node(&self, mesh: &Mesh, node: usize) -> [Real; Q] {
-        let own = (node / BLOCK) * Q * BLOCK + node % BLOCK;
-        if self.steps % 2 == 1 {
-            // After an even step: in the node's own slots, swapped.
-            std::array::from_fn(|q| load(&self.pop[own + opposite(q) * BLOCK]))
-        } else {
-            // After an odd step (or none): where the node sent them.
-            let pull = &mesh.pull[18 * node..18 * node + 18];
-            std::array::from_fn(|q| {
-                if q == 0 { load(&self.pop[own]) } else { load(&self.pop[pull[opposite(q) - 1] as usize]) }
-            })
+        match &self.pop {
+            Store::F32(pop) => node_of(pop, self.steps, mesh, node),
+            Store::F64(pop) => node_of(pop, self.steps, mesh, node),
         }
+    }
+}
+
+/// The population array, in the precision of [`Storage`].
+enum Store {
+    F32(Vec<AtomicU32>),
+    F64(Vec<AtomicU64>),
+}
+
+/// One step over every block (even: each block in its own slots; odd:
+/// gathering from and scattering to the neighbours); the mass each block's
+/// wall links added, in block order.
+fn sweep<S: Slot>(pop: &mut [S], even: bool, mesh: &Mesh, rates: &Rates, walls: &StepWalls, refill: Real) -> Vec<Real> {
+    if even {
+        pop.par_chunks_mut(Q * BLOCK)
+            .enumerate()
+            .map(|(block, chunk)| {
+                let chunk: &mut [S; Q * BLOCK] = chunk.try_into().expect("whole blocks");
+                even_block(mesh, rates, walls, refill, block, chunk)
+            })
+            .collect()
+    } else {
+        let pop = &*pop;
+        (0..mesh.fluid.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|block| odd_block(mesh, rates, walls, refill, block, pop))
+            .collect()
+    }
+}
+
+/// The post-collision populations of `node` after `steps` steps.
+#[inline]
+fn node_of<S: Slot>(pop: &[S], steps: usize, mesh: &Mesh, node: usize) -> [Real; Q] {
+    let own = (node / BLOCK) * Q * BLOCK + node % BLOCK;
+    if steps % 2 == 1 {
+        // After an even step: in the node's own slots, swapped.
+        std::array::from_fn(|q| load(&pop[own + opposite(q) * BLOCK]))
+    } else {
+        // After an odd step (or none): where the node sent them.
+        let pull = &mesh.pull[18 * node..18 * node + 18];
+        std::array::from_fn(|q| if q == 0 { load(&pop[own]) } else { load(&pop[pull[opposite(q) - 1] as usize]) })
     }
 }
 
@@ -140,13 +172,13 @@ fn refill_tile(h: &mut Tile, refill: Real) {
 
 /// An even step of one block: everything in the block's own slots. Returns
 /// the mass its wall links added.
-fn even_block(
+fn even_block<S: Slot>(
     mesh: &Mesh,
     rates: &Rates,
     walls: &StepWalls,
     refill: Real,
     block: usize,
-    chunk: &mut [AtomicU64; Q * BLOCK],
+    chunk: &mut [S; Q * BLOCK],
 ) -> Real {
     let first = block * BLOCK;
     let mut leak = 0.0;
@@ -155,7 +187,7 @@ fn even_block(
         let mut h: Tile = [[0.0; TILE]; Q];
         for q in 0..Q {
             for l in 0..TILE {
-                h[q][l] = Real::from_bits(*chunk[q * BLOCK + start + l].get_mut());
+                h[q][l] = chunk[q * BLOCK + start + l].get_mut();
             }
         }
         leak += walls.before(&mut h, &mesh.walls, rates.tau, first + start);
@@ -167,12 +199,12 @@ fn even_block(
             let o = opposite(q);
             if lanes == TILE {
                 for l in 0..TILE {
-                    *chunk[o * BLOCK + start + l].get_mut() = h[q][l].to_bits();
+                    chunk[o * BLOCK + start + l].set_mut(h[q][l]);
                 }
             } else {
                 // The padding after the last node stays at rest.
                 for l in 0..lanes {
-                    *chunk[o * BLOCK + start + l].get_mut() = h[q][l].to_bits();
+                    chunk[o * BLOCK + start + l].set_mut(h[q][l]);
                 }
             }
         }
@@ -182,7 +214,7 @@ fn even_block(
 
 /// An odd step of one block: gather from and scatter to the neighbours.
 /// Returns the mass its wall links added.
-fn odd_block(mesh: &Mesh, rates: &Rates, walls: &StepWalls, refill: Real, block: usize, pop: &[AtomicU64]) -> Real {
+fn odd_block<S: Slot>(mesh: &Mesh, rates: &Rates, walls: &StepWalls, refill: Real, block: usize, pop: &[S]) -> Real {
     let first = block * BLOCK;
     let mut leak = 0.0;
     let count = BLOCK.min(mesh.fluid - first);
@@ -248,7 +280,7 @@ mod tests {
     use crate::domain::{Domain, Sphere};
     use crate::layout::slot;
     use crate::mesh::mesh;
-    use crate::options::WallTreatment;
+    use crate::options::{Storage, WallTreatment};
 
     /// A periodic cube of 12 nodes with one sphere at its centre (simple
     /// cubic, c = 0.216): plenty of cut links, each with a fluid node behind.
@@ -314,10 +346,11 @@ mod tests {
             );
             for tau in [0.52, 0.55, 0.8, 2.0] {
                 let collision = Collision::trt(tau, [0.0; 3]);
-                let mut state = Populations::new(&mesh).unwrap();
+                let mut state = Populations::new(&mesh, Storage::F64).unwrap();
+                let Store::F64(pop) = &state.pop else { unreachable!("asked for f64") };
                 for node in 0..mesh.fluid {
                     for dir in 0..Q {
-                        store(&state.pop[slot(node, dir)], 1e-6 * rng.random_range(-1.0..1.0));
+                        store(&pop[slot(node, dir)], 1e-6 * rng.random_range(-1.0..1.0));
                     }
                 }
                 let start = departure(&mesh, &state);
@@ -342,7 +375,7 @@ mod tests {
         let mesh = cubic_cell();
         assert!(mesh.walls.links.len() > 100, "{} links", mesh.walls.links.len());
         let collision = Collision::trt(1.0, [0.0, 0.0, 1e-5]);
-        let mut state = Populations::new(&mesh).unwrap();
+        let mut state = Populations::new(&mesh, Storage::F64).unwrap();
         let mut mass = Vec::new();
         for step in 1..=2000 {
             state.step(&mesh, &collision);

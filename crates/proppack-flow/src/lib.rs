@@ -88,12 +88,13 @@ mod options;
 mod plan;
 mod result;
 mod run;
+mod trend;
 mod walls;
 
 pub use options::{
     AUTO_TAU_RANGE, DEFAULT_BUFFER, DEFAULT_MAX_STEPS, DEFAULT_NODE_LIMIT, DEFAULT_RESOLUTION, DEFAULT_TOLERANCE,
-    FlowOptions, MIN_RESOLUTION, Sample, WallTreatment, auto_tau,
+    FlowOptions, MIN_RESOLUTION, Sample, Storage, WallTreatment, auto_tau,
 };
-pub use plan::{BYTES_PER_FLUID_NODE, MAX_BOX_NODES, MAX_FLUID_NODES};
+pub use plan::{MAX_BOX_NODES, MAX_FLUID_NODES, bytes_per_fluid_node};
 pub use result::{Extrapolated, FlowProgress, FlowResult, FlowStatus, VelocityField};
-pub use run::{permeability, permeability_extrapolated, permeability_with};
+pub use run::{permeability, permeability_extrapolated, permeability_extrapolated_with, permeability_with};

@@ -110,6 +110,68 @@ impl Sample {
     }
 }
 
+/// The precision in which the populations are stored between steps; the
+/// arithmetic is in fp64 either way.
+///
+/// fp32 stores 30 % fewer bytes per fluid node (4 instead of 8 per
+/// population) and keeps 24 bits of the deviations from rest (`h = f - w`,
+/// the small Stokes-flow signal): its steady `k` is within 1e-9 of fp64's
+/// on sphere arrays and random packs and within 1e-5 on slits at low
+/// viscosity, where rounding builds up over the slow relaxation
+/// (BENCHMARKS.md, "fp32 or fp64 populations"), and it cannot converge to
+/// tolerances below about 1e-8. fp64 is the default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Storage {
+    /// 4 bytes a population.
+    F32,
+    /// 8 bytes a population.
+    #[default]
+    F64,
+}
+
+impl Storage {
+    /// Every storage.
+    pub const ALL: [Storage; 2] = [Storage::F32, Storage::F64];
+
+    /// `f32` or `f64`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Storage::F32 => "f32",
+            Storage::F64 => "f64",
+        }
+    }
+
+    /// Their names, in [`Storage::ALL`]'s order.
+    pub const NAMES: [&'static str; 2] = [Storage::F32.name(), Storage::F64.name()];
+
+    /// Bytes of one stored population.
+    pub const fn bytes(self) -> usize {
+        match self {
+            Storage::F32 => 4,
+            Storage::F64 => 8,
+        }
+    }
+
+    /// The storage with the given name.
+    pub fn from_name(name: &str) -> Option<Storage> {
+        Storage::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// [`Storage::from_name`], or [`Error::InvalidName`] for the option
+    /// `name` listing the names.
+    ///
+    /// # Errors
+    /// As said.
+    pub fn parse(name: &'static str, value: &str) -> Result<Storage, Error> {
+        Storage::from_name(value).ok_or_else(|| Error::InvalidName {
+            name,
+            value: value.to_owned(),
+            expected: Storage::NAMES.join(", "),
+        })
+    }
+}
+
 /// Default [`FlowOptions::buffer`]: free fluid before and after a buffered
 /// window, in Sauter diameters.
 pub const DEFAULT_BUFFER: Real = 2.0;
@@ -168,6 +230,8 @@ pub struct FlowOptions {
     pub buffer: Real,
     /// Refuse lattices of more nodes than this, before allocating.
     pub node_limit: usize,
+    /// The precision of the stored populations.
+    pub storage: Storage,
     /// Keep the velocity field in the result.
     pub keep_velocity: bool,
     /// Worker threads (`None`: one per core). The result does not depend on it.
@@ -188,6 +252,7 @@ impl Default for FlowOptions {
             sample: Sample::Mirror,
             buffer: DEFAULT_BUFFER,
             node_limit: DEFAULT_NODE_LIMIT,
+            storage: Storage::default(),
             keep_velocity: false,
             threads: None,
         }

@@ -12,16 +12,19 @@ use proppack_core::{Error, Real};
 use crate::d3q19::Q;
 use crate::domain::Setup;
 use crate::layout::{BLOCK, TILE, slot};
-use crate::options::{FlowOptions, WallTreatment};
+use crate::options::{FlowOptions, Storage, WallTreatment};
 use crate::walls::distance::{self, BYTES_PER_GRID_CELL};
 use crate::walls::{Export, Link};
 
-/// Bytes per fluid node: one population array (in-place streaming), the
-/// streaming table, the node index. Each interpolated wall link adds 24
-/// more (about 20 per fluid node at 12 nodes per diameter), a link into a
-/// plane wall 52 (its value from the node behind, double-buffered, and
-/// the hand-over entry), and the per-tile indices about 1.
-pub const BYTES_PER_FLUID_NODE: usize = Q * 8 + 18 * 4 + 4;
+/// Bytes per fluid node: one population array (in-place streaming) in the
+/// precision of `storage`, the streaming table, the node index. Each
+/// interpolated wall link adds 24 more (about 20 per fluid node at 12 nodes
+/// per diameter), a link into a plane wall 52 (its value from the node
+/// behind, double-buffered, and the hand-over entry), and the per-tile
+/// indices about 1.
+pub const fn bytes_per_fluid_node(storage: Storage) -> usize {
+    Q * storage.bytes() + 18 * 4 + 4
+}
 
 /// Most fluid nodes a lattice may hold, 226,050,048: the streaming table
 /// stores the population slots as `u32`, and populations are stored in
@@ -44,7 +47,7 @@ const _: () = {
 /// flood fill's wrap counts (4) and the fluid id of every node (4).
 const BYTES_PER_BOX_NODE: usize = 1 + 4 + 4;
 
-/// Bytes per fluid node beyond [`BYTES_PER_FLUID_NODE`]: the flood fill's
+/// Bytes per fluid node beyond [`bytes_per_fluid_node`]: the flood fill's
 /// stack and member list while meshing (8 + 4), and where each tile's items
 /// begin in the three lists of wall links and hand-overs (3 x 4 per
 /// [`TILE`] nodes, rounded up).
@@ -105,7 +108,7 @@ pub(crate) fn plan(setup: &Setup, options: &FlowOptions, porosity: Real) -> Plan
     let fluid = fluid_count as usize;
     let mut bytes = count * BYTES_PER_BOX_NODE as Real
         + distance::grid_cells(domain) as Real * BYTES_PER_GRID_CELL as Real
-        + fluid_count * (BYTES_PER_FLUID_NODE + MESH_BYTES_PER_FLUID_NODE) as Real;
+        + fluid_count * (bytes_per_fluid_node(options.storage) + MESH_BYTES_PER_FLUID_NODE) as Real;
     if options.walls == WallTreatment::Interpolated {
         let resolution = setup.diameter / domain.dx;
         if resolution > 0.0 {
@@ -278,7 +281,7 @@ mod tests {
         // About 3000^3 nodes per cubic diameter (the bulk window of 3 x 3 x
         // 2 diameters, mirrored), nearly half of them fluid.
         assert!(plan.nodes > 5 * 10_usize.pow(11) && plan.fluid > plan.nodes / 3, "{plan:?}");
-        assert!(plan.bytes > BYTES_PER_FLUID_NODE as Real * plan.fluid as Real, "{plan:?}");
+        assert!(plan.bytes > bytes_per_fluid_node(Storage::default()) as Real * plan.fluid as Real, "{plan:?}");
         // Beyond the memory available: named with the bytes, the nodes and
         // the memory.
         let memory = plan.check(usize::MAX, Some(64 << 30)).unwrap_err();

@@ -8,7 +8,7 @@ use proppack_core::io::ImageGrid;
 use proppack_core::{LengthUnit, Real};
 use serde::{Serialize, Serializer};
 
-use crate::options::{Sample, WallTreatment};
+use crate::options::{Sample, Storage, WallTreatment};
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -47,6 +47,10 @@ pub struct FlowProgress {
     pub residual: Real,
     /// The tolerance it must fall below.
     pub tolerance: Real,
+    /// The step at which the run is expected to converge, from the trend of
+    /// the residual (`None` until it falls steadily); the time estimate of
+    /// a progress bar.
+    pub expected_steps: Option<usize>,
 }
 
 /// The velocity field on the lattice: node `(i, j, k)` at
@@ -118,6 +122,8 @@ pub struct FlowResult {
     pub closed_nodes: usize,
     /// How walls entered the lattice.
     pub walls: WallTreatment,
+    /// The precision the populations were stored in.
+    pub storage: Storage,
     /// How the window along the flow was made periodic; `None` when the
     /// flow axis is periodic in the pack.
     pub sample: Option<Sample>,
@@ -271,6 +277,7 @@ struct Record<'a> {
     fluid_nodes: usize,
     closed_nodes: usize,
     boundary: &'static str,
+    storage: &'static str,
     sample: Option<&'static str>,
     window: &'a [[Real; 2]; 3],
     tau: Real,
@@ -301,6 +308,7 @@ impl<'a> Record<'a> {
             fluid_nodes,
             closed_nodes,
             walls,
+            storage,
             sample,
             window,
             tau,
@@ -333,6 +341,7 @@ impl<'a> Record<'a> {
             fluid_nodes: *fluid_nodes,
             closed_nodes: *closed_nodes,
             boundary: walls.name(),
+            storage: storage.name(),
             sample: sample.map(Sample::name),
             window,
             tau: *tau,

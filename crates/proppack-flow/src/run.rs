@@ -18,6 +18,7 @@ use crate::mesh;
 use crate::options::{FlowOptions, MIN_RESOLUTION, auto_tau};
 use crate::plan;
 use crate::result::{Extrapolated, FlowProgress, FlowResult, FlowStatus, VelocityField};
+use crate::trend::Trend;
 
 /// Steps between two looks at the mean flow (convergence, progress, Ctrl-C).
 const CHECK_INTERVAL: usize = 50;
@@ -37,6 +38,23 @@ const MAX_MACH: Real = 0.3;
 /// As [`permeability`], and [`Error::InvalidParameter`] for a resolution
 /// below 6 (the coarse run needs at least 4).
 pub fn permeability_extrapolated(pack: &Packing, options: &FlowOptions) -> Result<Extrapolated, Error> {
+    permeability_extrapolated_with(pack, options, |_, _| ControlFlow::Continue(()))
+}
+
+/// [`permeability_extrapolated`] with an observer of both runs, called as
+/// [`permeability_with`]'s with the run first: 0 for the run at
+/// `options.resolution`, then 1 for the one at 2/3 of it. Breaking stops
+/// the run in progress, and a later run stops at its first look (the
+/// observer is asked again): they are then [`FlowStatus::Interrupted`](crate::FlowStatus::Interrupted),
+/// with no extrapolation.
+///
+/// # Errors
+/// As [`permeability_extrapolated`].
+pub fn permeability_extrapolated_with(
+    pack: &Packing,
+    options: &FlowOptions,
+    mut observer: impl FnMut(usize, FlowProgress) -> ControlFlow<()>,
+) -> Result<Extrapolated, Error> {
     if options.resolution < 1.5 * MIN_RESOLUTION {
         return Err(Error::InvalidParameter {
             name: "resolution",
@@ -44,8 +62,9 @@ pub fn permeability_extrapolated(pack: &Packing, options: &FlowOptions) -> Resul
             rule: "must be at least 6 nodes per diameter for an error estimate (the second run uses 2/3 of it)",
         });
     }
-    let fine = permeability(pack, options)?;
-    let coarse = permeability(pack, &FlowOptions { resolution: options.resolution / 1.5, ..options.clone() })?;
+    let fine = permeability_with(pack, options, |p| observer(0, p))?;
+    let coarse_options = FlowOptions { resolution: options.resolution / 1.5, ..options.clone() };
+    let coarse = permeability_with(pack, &coarse_options, |p| observer(1, p))?;
     let k = match (fine.k, coarse.k) {
         (Some(f), Some(c)) if f > 0.0 => {
             let ratio = fine.resolution / coarse.resolution;
@@ -153,6 +172,7 @@ fn run(
         fluid_nodes: mesh.fluid,
         closed_nodes: mesh.closed,
         walls: options.walls,
+        storage: options.storage,
         sample: (!pack.periodic.is(axis)).then_some(options.sample),
         window,
         tau,
@@ -172,7 +192,7 @@ fn run(
     force[axis] = TARGET_VELOCITY * nu / k_guess;
     let collision = Collision::trt(tau, force);
     let out_of_memory = |_| plan.refused(plan::Refusal::Memory);
-    let mut state = Populations::new(&mesh).map_err(out_of_memory)?;
+    let mut state = Populations::new(&mesh, options.storage).map_err(out_of_memory)?;
     let k_of = |sum: Real| nu * sum / lattice_volume / force[axis] * dx * dx;
     let loop_start = Instant::now();
     let mut previous = 0.0;
@@ -182,6 +202,8 @@ fn run(
     let mut max_speed2 = 0.0;
     let mut k_last = 0.0;
     let mut residual = 1.0;
+    let mut trend = Trend::default();
+    let mut expected_steps = None;
     let mut interrupted = None;
     // The observer (Ctrl-C, progress bars) is called about every 10 ms of work.
     let observe_every = (OBSERVE_NODE_UPDATES / mesh.fluid.max(1)).clamp(1, CHECK_INTERVAL);
@@ -206,6 +228,7 @@ fn run(
                     max_steps: options.max_steps,
                     residual,
                     tolerance: options.tolerance,
+                    expected_steps,
                 };
                 if observer(progress).is_break() {
                     interrupted = Some(done);
@@ -237,8 +260,22 @@ fn run(
         residual = if sum == 0.0 { 1.0 } else { ((sum - previous) / sum).abs() };
         previous = sum;
         calm = if residual < options.tolerance { calm + 1 } else { 0 };
-        let progress =
-            FlowProgress { step: steps, max_steps: options.max_steps, residual, tolerance: options.tolerance };
+        trend.push(steps, residual);
+        // Below the tolerance, the checks it must still stay there; above,
+        // the trend to it and all of them but the first.
+        expected_steps = if calm > 0 {
+            Some(steps + CALM_CHECKS.saturating_sub(calm) * CHECK_INTERVAL)
+        } else {
+            trend.expected_steps(options.tolerance, (CALM_CHECKS - 1) * CHECK_INTERVAL)
+        }
+        .map(|s| s.clamp(steps, options.max_steps));
+        let progress = FlowProgress {
+            step: steps,
+            max_steps: options.max_steps,
+            residual,
+            tolerance: options.tolerance,
+            expected_steps,
+        };
         if observer(progress).is_break() {
             status = FlowStatus::Interrupted;
             break;

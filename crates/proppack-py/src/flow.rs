@@ -8,7 +8,7 @@ use std::ops::ControlFlow;
 
 use numpy::IntoPyArray;
 use numpy::ndarray::Array4;
-use proppack_flow::{self as flow, FlowOptions, FlowProgress, Sample, VelocityField, WallTreatment};
+use proppack_flow::{self as flow, FlowOptions, FlowProgress, Sample, Storage, VelocityField, WallTreatment};
 use pyo3::IntoPyObjectExt;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -31,6 +31,7 @@ fn options(
     sample: Option<&Bound<'_, PyAny>>,
     buffer: Option<&Bound<'_, PyAny>>,
     node_limit: Option<&Bound<'_, PyAny>>,
+    storage: Option<&Bound<'_, PyAny>>,
     threads: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<FlowOptions> {
     let mut o = FlowOptions { axis: convert::axis(axis)?, ..FlowOptions::default() };
@@ -70,6 +71,10 @@ fn options(
     }
     if let Some(v) = node_limit {
         o.node_limit = convert::count("node_limit", v, 1, "must be an integer of at least 1")?;
+    }
+    if let Some(v) = storage {
+        let name = convert::choice("storage", v, &Storage::NAMES)?;
+        o.storage = Storage::from_name(&name).unwrap_or_default();
     }
     if let Some(v) = threads {
         o.threads = Some(convert::count("threads", v, 1, "must be an integer of at least 1")?);
@@ -148,7 +153,7 @@ fn add_velocity(py: Python<'_>, out: &Bound<'_, PyDict>, field: &VelocityField) 
 #[pyfunction]
 #[pyo3(signature = (
     pack, *, axis, resolution, boundary, tau, tolerance, max_steps, margin, window, sample, buffer, node_limit,
-    threads, velocity, richardson, progress
+    storage, threads, velocity, richardson, progress
 ))]
 #[allow(clippy::too_many_arguments)]
 fn permeability<'py>(
@@ -165,6 +170,7 @@ fn permeability<'py>(
     sample: Option<&Bound<'py, PyAny>>,
     buffer: Option<&Bound<'py, PyAny>>,
     node_limit: Option<&Bound<'py, PyAny>>,
+    storage: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
     velocity: bool,
     richardson: bool,
@@ -172,16 +178,25 @@ fn permeability<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     guard(py, || {
         let mut options = options(
-            axis, resolution, boundary, tau, tolerance, max_steps, margin, window, sample, buffer, node_limit, threads,
+            axis, resolution, boundary, tau, tolerance, max_steps, margin, window, sample, buffer, node_limit, storage,
+            threads,
         )?;
         options.keep_velocity = velocity;
         let pack = packing::from_python(pack)?;
         let progress = progress.map(Bound::unbind);
+        let mut failure: Option<PyErr> = None;
         if richardson {
-            // Two runs, no observer: Ctrl-C is seen after them.
-            let result =
-                py.detach(|| flow::permeability_extrapolated(&pack, &options)).map_err(|e| from_core(py, &e))?;
-            py.check_signals()?;
+            // Both runs report to the one callback; an exception (Ctrl-C)
+            // stops the run in progress, and the next at its first look.
+            let result = py.detach(|| {
+                flow::permeability_extrapolated_with(&pack, &options, |_, p| {
+                    observe(progress.as_ref(), p, &mut failure)
+                })
+            });
+            if let Some(err) = failure {
+                return Err(err);
+            }
+            let result = result.map_err(|e| from_core(py, &e))?;
             let out = to_dict(py, &result)?;
             for key in NOT_IN_FLOW_RESULT {
                 out.del_item(key)?;
@@ -191,7 +206,6 @@ fn permeability<'py>(
             }
             return Ok(out);
         }
-        let mut failure: Option<PyErr> = None;
         let result =
             py.detach(|| flow::permeability_with(&pack, &options, |p| observe(progress.as_ref(), p, &mut failure)));
         if let Some(err) = failure {
@@ -207,14 +221,17 @@ fn permeability<'py>(
 }
 
 /// One call of the solver's observer: pending signals (Ctrl-C), then
-/// `progress(step, max_steps, residual, tolerance)`; an exception stops the run.
+/// `progress(step, max_steps, residual, tolerance, expected_steps)`; an
+/// exception stops the run.
 fn observe(progress: Option<&Py<PyAny>>, p: FlowProgress, failure: &mut Option<PyErr>) -> ControlFlow<()> {
     if failure.is_some() {
         return ControlFlow::Break(());
     }
     Python::attach(|py| {
         let outcome = py.check_signals().and_then(|()| match progress {
-            Some(callback) => callback.call1(py, (p.step, p.max_steps, p.residual, p.tolerance)).map(drop),
+            Some(callback) => {
+                callback.call1(py, (p.step, p.max_steps, p.residual, p.tolerance, p.expected_steps)).map(drop)
+            }
             None => Ok(()),
         });
         match outcome {
@@ -242,6 +259,7 @@ fn flow_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     out.set_item("sample", o.sample.name())?;
     out.set_item("buffer", o.buffer)?;
     out.set_item("node_limit", o.node_limit)?;
+    out.set_item("storage", o.storage.name())?;
     Ok(out)
 }
 

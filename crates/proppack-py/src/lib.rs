@@ -273,6 +273,7 @@ fn _proppack(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("AXIS_NAMES", PyTuple::new(py, proppack_core::analysis::Axis::NAMES)?)?;
     m.add("BOUNDARY_NAMES", PyTuple::new(py, proppack_flow::WallTreatment::NAMES)?)?;
     m.add("SAMPLE_NAMES", PyTuple::new(py, proppack_flow::Sample::NAMES)?)?;
+    m.add("STORAGE_NAMES", PyTuple::new(py, proppack_flow::Storage::NAMES)?)?;
     m.add("DEFAULT_VTK_ENCODING", proppack_core::io::VtkEncoding::default().name())?;
     m.add("UNIT_SYMBOLS", LengthUnit::ALL.map(|u| (u.name(), u.symbol())).into_py_dict(py)?)?;
     m.add("MAX_CLASSES", MAX_CLASSES)?;

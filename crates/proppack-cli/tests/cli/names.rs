@@ -7,7 +7,7 @@ use proppack_core::analysis::Axis;
 use proppack_core::io::VtkEncoding;
 use proppack_core::{ColorBy, View};
 use proppack_core::{ConcentrationUnit, MaterialPreset, TopRule};
-use proppack_flow::{Sample, WallTreatment};
+use proppack_flow::{Sample, Storage, WallTreatment};
 
 use crate::{proppack, temp};
 
@@ -45,6 +45,7 @@ fn every_choice_flag_refuses_a_name_with_the_cores_list() {
         (&["permeability", "none.csv"], "--axis", Axis::NAMES.to_vec()),
         (&["permeability", "none.csv"], "--boundary", WallTreatment::NAMES.to_vec()),
         (&["permeability", "none.csv"], "--sample", Sample::NAMES.to_vec()),
+        (&["permeability", "none.csv"], "--storage", Storage::NAMES.to_vec()),
         (&["permeability", "none.csv"], "--vtk-encoding", VtkEncoding::NAMES.to_vec()),
         (&["render", "none.csv"], "--view", names(&View::ALL, View::name)),
         (&["render", "none.csv"], "--color", names(&ColorBy::ALL, ColorBy::name)),

@@ -10,7 +10,7 @@ use crate::{proppack, temp};
 /// The keys of `--json`: proppack-flow's serialisation of a result, sorted
 /// (its own tests list them too, `crates/proppack-flow/tests/suite/json.rs`,
 /// and the Python dict has the same, `tests/python/test_flow_fields.py`).
-const JSON_KEYS: [&str; 29] = [
+const JSON_KEYS: [&str; 30] = [
     "axis",
     "boundary",
     "bytes",
@@ -36,6 +36,7 @@ const JSON_KEYS: [&str; 29] = [
     "spacing",
     "status",
     "steps",
+    "storage",
     "tau",
     "unit",
     "width",
@@ -94,6 +95,18 @@ fn ctrl_c_claims_no_permeability() {
     let run = run.expect(130);
     assert!(run.stdout.is_empty(), "{}", run.stdout);
     assert!(run.stderr.contains("interrupted") && run.stderr.contains("no permeability"), "{}", run.stderr);
+}
+
+#[test]
+fn ctrl_c_stops_both_runs_of_richardson() {
+    // Stopped in the first run: the second stops at its first look, and
+    // there is no permeability.
+    let dir = temp();
+    cell(dir.path());
+    let args = ["permeability", "cell.vtp", "--resolution", "8", "--richardson", "--stop-after", "5", "-q"];
+    let run = proppack(dir.path(), &args).expect(130);
+    assert!(run.stdout.is_empty(), "{}", run.stdout);
+    assert!(run.stderr.contains("interrupted after") && run.stderr.contains("no permeability"), "{}", run.stderr);
 }
 
 #[test]

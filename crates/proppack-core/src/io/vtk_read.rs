@@ -2,62 +2,26 @@
 //! `diameter`) and `rule` point data, and the box, unit and periodic axes of
 //! the field data, in any encoding [`write_vtp`](super::write_vtp) writes and
 //! the layouts other VTK writers use; hostile documents are refused with the
-//! line and the reason.
+//! line and the reason. This file walks the XML; [`values`] checks and stores
+//! the values of the arrays the reader knows.
 
 use std::io::BufRead;
 
 use quick_xml::Reader;
 use quick_xml::events::{BytesStart, Event};
 
+mod values;
+
+use values::{Item, Role};
+
 use super::vtk_xml::{Blob, Layout, Scalar};
-use super::{
-    INPUT, Loaded, Num, ReadOptions, Spheres, Stored, check_radius, check_side, io_error, parse_error, parse_real,
-    parse_rule,
-};
+use super::{INPUT, Loaded, Num, ReadOptions, Spheres, Stored, check_radius, io_error, parse_error};
 use crate::error::Error;
 use crate::geometry::Fracture;
 use crate::math::{Real, point};
 use crate::pack::Rule;
 use crate::scene::Periodic;
 use crate::units::LengthUnit;
-
-/// What a `DataArray` holds, from where it sits and its name.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Role {
-    Points,
-    Radius,
-    Diameter,
-    Rule,
-    Box,
-    Unit,
-    Periodic,
-    /// Anything else: skipped.
-    Other,
-}
-
-impl Role {
-    /// The number of values of a field-data array.
-    fn field_values(self) -> Option<usize> {
-        match self {
-            Role::Box | Role::Periodic => Some(3),
-            Role::Unit => Some(1),
-            _ => None,
-        }
-    }
-
-    fn label(self) -> &'static str {
-        match self {
-            Role::Points => "Points",
-            Role::Radius => "radius",
-            Role::Diameter => "diameter",
-            Role::Rule => "rule",
-            Role::Box => "box",
-            Role::Unit => "unit_in_metres",
-            Role::Periodic => "periodic",
-            Role::Other => "other",
-        }
-    }
-}
 
 /// Where the values of a `DataArray` are.
 #[derive(Clone, Debug)]
@@ -77,13 +41,6 @@ struct Array {
     /// Values read so far (ASCII).
     count: usize,
     storage: Storage,
-}
-
-/// One value of an array: a token of ASCII text or a decoded binary number.
-#[derive(Clone, Copy)]
-enum Item<'a> {
-    Text(&'a str),
-    Number(Real),
 }
 
 /// Line numbers of byte offsets in the document, counted only as far as
@@ -210,16 +167,7 @@ impl State {
 
     fn open_array(&mut self, tag: &BytesStart<'_>, src: &Source<'_>, offset: usize, line: usize) -> Result<(), Error> {
         let array_name = attribute(tag, "Name", src, offset)?.unwrap_or_default();
-        let role = match (self.parent(), array_name.to_ascii_lowercase().as_str()) {
-            (Some("Points"), _) => Role::Points,
-            (Some("PointData"), "radius" | "radii") => Role::Radius,
-            (Some("PointData"), "diameter") => Role::Diameter,
-            (Some("PointData"), "rule") => Role::Rule,
-            (Some("FieldData"), "box") => Role::Box,
-            (Some("FieldData"), "unit_in_metres") => Role::Unit,
-            (Some("FieldData"), "periodic") => Role::Periodic,
-            _ => Role::Other,
-        };
+        let role = Role::of(self.parent(), &array_name);
         let skipped = Array { role: Role::Other, line, count: 0, storage: Storage::Ascii };
         if role == Role::Other {
             self.array = Some(skipped);
@@ -295,14 +243,6 @@ impl State {
         }
     }
 
-    /// The values a complete array must hold.
-    fn expected(&self, role: Role) -> usize {
-        match role {
-            Role::Points => 3usize.saturating_mul(self.count),
-            role => role.field_values().unwrap_or(self.count),
-        }
-    }
-
     /// Text of the current array, from a text node starting at `offset`.
     fn values(&mut self, chunk: &str, src: &Source<'_>, offset: usize) -> Result<(), Error> {
         // Text of elements inside the array (VTK's <InformationKey>) is not data.
@@ -345,120 +285,6 @@ impl State {
             rest = &rest[token_end..];
         }
         Ok(())
-    }
-
-    /// Takes value `index` of an array of `role`; `line` gives its line for errors.
-    fn accept(&mut self, role: Role, index: usize, item: Item<'_>, line: &dyn Fn() -> usize) -> Result<(), Error> {
-        let shown = |x: Real| Num(x).to_string();
-        let real = |column: &str| match item {
-            Item::Text(token) => parse_real(token, line(), column),
-            Item::Number(x) if x.is_finite() => Ok(x),
-            Item::Number(x) => {
-                Err(parse_error(line(), format!("column {column}: '{}' is not a finite number", shown(x))))
-            }
-        };
-        let text = |x: Real| match item {
-            Item::Text(token) => token.to_owned(),
-            Item::Number(_) => shown(x),
-        };
-        match role {
-            Role::Points => {
-                let x = real(["x", "y", "z"][index % 3])?;
-                self.coordinates.push(x);
-            }
-            Role::Radius | Role::Diameter => {
-                let name = role.label();
-                let x = real(name)?;
-                if !(x > 0.0 && x.is_finite()) {
-                    check_radius(x, &text(x), line(), name)?;
-                }
-                self.sizes.push(x);
-            }
-            Role::Rule => {
-                let rule = match item {
-                    Item::Number(x) if x.fract() == 0.0 && (0.0..256.0).contains(&x) => Rule::from_code(x as u8),
-                    _ => None,
-                };
-                let rule = match (rule, item) {
-                    (Some(rule), _) => rule,
-                    (None, Item::Text(token)) => parse_rule(token, line(), "rule")?,
-                    (None, Item::Number(x)) => parse_rule(&shown(x), line(), "rule")?,
-                };
-                self.rules.push(rule);
-            }
-            Role::Box => {
-                let name = ["width", "height", "length"][index];
-                let x = real(name)?;
-                self.box_values.push(check_side(x, &text(x), line(), name)?);
-            }
-            Role::Unit => {
-                let metres = real("unit_in_metres")?;
-                self.unit = Some(LengthUnit::from_metres(metres).ok_or_else(|| {
-                    parse_error(
-                        line(),
-                        format!(
-                            "unit_in_metres '{}' is not the length of a known unit ({})",
-                            text(metres),
-                            LengthUnit::ALL.map(|u| format!("{u} = {}", Num(u.metres()))).join(", ")
-                        ),
-                    )
-                })?);
-            }
-            Role::Periodic => {
-                let flag = match item {
-                    Item::Text(token) => token.to_owned(),
-                    Item::Number(x) => shown(x),
-                };
-                match flag.as_str() {
-                    "0" | "1" => self.periodic.push(flag == "1"),
-                    _ => return Err(parse_error(line(), format!("periodic flag '{flag}' is not 0 or 1"))),
-                }
-            }
-            Role::Other => {}
-        }
-        Ok(())
-    }
-
-    /// Takes the decoded values of a whole binary array.
-    fn accept_all(&mut self, role: Role, line: usize, values: &[Real]) -> Result<(), Error> {
-        let expected = self.expected(role);
-        if values.len() != expected {
-            return Err(parse_error(
-                line,
-                format!("DataArray '{}' (line {line}) has {} values, expected {expected}", role.label(), values.len()),
-            ));
-        }
-        // The common case in one pass; otherwise value by value, for the message.
-        match role {
-            Role::Points if values.iter().all(|x| x.is_finite()) => {
-                self.coordinates.extend_from_slice(values);
-                return Ok(());
-            }
-            Role::Radius | Role::Diameter if values.iter().all(|&x| x > 0.0 && x.is_finite()) => {
-                self.sizes.extend_from_slice(values);
-                return Ok(());
-            }
-            // Backed by data actually read, unlike a count in a header.
-            Role::Rule => self.rules.reserve(values.len()),
-            _ => {}
-        }
-        for (index, &x) in values.iter().enumerate() {
-            self.accept(role, index, Item::Number(x), &|| line)?;
-        }
-        Ok(())
-    }
-
-    /// Decodes the binary array of `role` at `offset` of `blob`.
-    fn decode(&mut self, role: Role, line: usize, scalar: Scalar, blob: Blob<'_>, offset: usize) -> Result<(), Error> {
-        let label = role.label();
-        let bytes = self.expected(role).checked_mul(scalar.size()).ok_or_else(|| {
-            parse_error(line, format!("DataArray '{label}': NumberOfPoints {} is too large", self.count))
-        })?;
-        let data = blob
-            .array(offset, self.layout, bytes)
-            .map_err(|message| parse_error(line, format!("DataArray '{label}': {message}")))?;
-        let values = scalar.to_reals(&data, self.layout.big_endian);
-        self.accept_all(role, line, &values)
     }
 
     fn close(&mut self, name: &[u8], line: usize) -> Result<(), Error> {

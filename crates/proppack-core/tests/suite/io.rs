@@ -1,20 +1,17 @@
 //! Integration tests: io. Round trips of every format (a simulated pack and
-//! hand-made extreme values), files by path, hostile input, the fuzz corpus
-//! replayed, and a LIGGGHTS run that starts from a written data file.
+//! hand-made extreme values), files by path and files of other tools; the
+//! helpers here are shared with `io_hostile` (damaged and hostile input,
+//! the fuzz corpus) and `io_liggghts` (a LIGGGHTS run from a data file).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 use proppack_core::io::{self, Format, LammpsOptions, ReadOptions, ReadWarning, VtkEncoding, WriteOptions};
 use proppack_core::point;
 use proppack_core::{Error, Fracture, LengthUnit, Options, Packing, Periodic, Rule, Scene, check, simulate};
 
 /// The small pack of these tests (about 100 spheres), checked.
-fn small_pack() -> Packing {
+pub(crate) fn small_pack() -> Packing {
     let pack = simulate(&Scene::new(3.0, 3.0, 4.0, 0.6), &Options::with_seed(1)).unwrap();
     check(&pack).unwrap();
     assert!(pack.len() > 50, "{} spheres", pack.len());
@@ -36,7 +33,7 @@ fn extreme_pack() -> Packing {
 }
 
 /// Bit-for-bit equality of box, centres, radii, rules, unit and periodic axes.
-fn assert_same(a: &Packing, b: &Packing, format: Format) {
+pub(crate) fn assert_same(a: &Packing, b: &Packing, format: Format) {
     let bits = |p: &Packing| -> Vec<[u64; 4]> {
         p.centers
             .iter()
@@ -59,7 +56,12 @@ fn quiet(loaded: io::Loaded) -> Packing {
 
 /// Writes `pack` to memory in `format` and reads it back: a CSV with its
 /// sidecar, which goes through its JSON text.
-fn write_read(pack: &Packing, format: Format, write: &WriteOptions, read: &ReadOptions) -> Result<io::Loaded, Error> {
+pub(crate) fn write_read(
+    pack: &Packing,
+    format: Format,
+    write: &WriteOptions,
+    read: &ReadOptions,
+) -> Result<io::Loaded, Error> {
     let mut bytes = Vec::new();
     io::write_to(&mut bytes, pack, format, write)?;
     if format == Format::Csv {
@@ -135,7 +137,7 @@ fn every_format_round_trips_extreme_values() {
 }
 
 /// A VTP file of `pack` in `encoding`.
-fn vtp_bytes(pack: &Packing, encoding: VtkEncoding) -> Vec<u8> {
+pub(crate) fn vtp_bytes(pack: &Packing, encoding: VtkEncoding) -> Vec<u8> {
     let mut bytes = Vec::new();
     io::write_vtp(&mut bytes, pack, encoding).unwrap();
     bytes
@@ -172,42 +174,6 @@ fn every_vtk_encoding_round_trips_bit_for_bit() {
     assert!(sizes[3] < sizes[2] && sizes[2] < sizes[1] && sizes[1] < sizes[0], "{sizes:?}");
 }
 
-/// Binary files cut anywhere, or with a byte of their data changed, read
-/// back as an error (never a panic) or, cut only in the closing tags, as
-/// the pack itself.
-#[test]
-fn damaged_binary_vtp_files_are_errors() {
-    let pack = small_pack();
-    for encoding in [VtkEncoding::Base64, VtkEncoding::Binary, VtkEncoding::Zlib] {
-        let bytes = vtp_bytes(&pack, encoding);
-        for cut in (0..bytes.len()).step_by(37) {
-            match io::read_vtp(&bytes[..cut], &ReadOptions::default()) {
-                Err(Error::Parse { .. }) => {}
-                // Cut in the closing tags, or in the cell arrays, which the reader skips.
-                Ok(loaded) if encoding != VtkEncoding::Base64 => assert_same(&pack, &loaded.pack, Format::Vtp),
-                other => panic!("{encoding} cut at {cut} of {}: {other:?}", bytes.len()),
-            }
-        }
-    }
-    // A changed byte in a zlib block (of the radii, after their 4-word header) fails its checksum.
-    let mut bytes = vtp_bytes(&pack, VtkEncoding::Zlib);
-    let marker = br#"<AppendedData encoding="raw">_"#;
-    let at = bytes.windows(marker.len()).position(|w| w == marker).unwrap() + marker.len() + 32 + 4;
-    bytes[at] ^= 0x55;
-    let err = io::read_vtp(&bytes[..], &ReadOptions::default()).unwrap_err().to_string();
-    assert!(err.contains("zlib"), "{err}");
-    // A radius stored as a NaN or a negative number is refused by name.
-    let one = Packing::from_arrays(Fracture::new(1.0, 1.0, 1.0), vec![point(0.5, 0.5, 0.5)], vec![0.5]).unwrap();
-    let bytes = vtp_bytes(&one, VtkEncoding::Binary);
-    let radius = bytes.windows(8).position(|w| w == 0.5f64.to_le_bytes()).unwrap(); // the first array
-    for (value, want) in [(f64::NAN, "'NaN' is not a finite number"), (-2.0, "'-2' is not a positive size")] {
-        let mut bad = bytes.clone();
-        bad[radius..radius + 8].copy_from_slice(&value.to_le_bytes());
-        let err = io::read_vtp(&bad[..], &ReadOptions::default()).unwrap_err().to_string();
-        assert!(err.contains(want) && err.contains("column radius"), "{err}");
-    }
-}
-
 /// Files written by VTK's own `vtkXMLPolyDataWriter` in each of its modes
 /// (fuzz/make_vtk_corpus.py) hold three spheres with values exact in Float32.
 #[test]
@@ -229,27 +195,6 @@ fn files_written_by_vtk_read_exactly() {
         assert_eq!(pack.fracture, Fracture::new(2.0, 2.0, 1.0), "{path:?}: the inferred box");
         assert_eq!(loaded.warnings, [ReadWarning::NoUnit { assumed: LengthUnit::Millimetre }]);
     }
-}
-
-#[test]
-fn unsupported_vtk_layouts_are_named() {
-    let piece = r#"<PolyData><Piece NumberOfPoints="0"></Piece></PolyData></VTKFile>"#;
-    for (root, want) in [
-        (r#"compressor="vtkLZ4DataCompressor""#, "compressor 'vtkLZ4DataCompressor' is not supported"),
-        (r#"header_type="UInt16""#, "header_type 'UInt16' is not UInt32 or UInt64"),
-        (r#"byte_order="Middle""#, "byte_order 'Middle' is not LittleEndian or BigEndian"),
-    ] {
-        let text = format!(r#"<VTKFile type="PolyData" {root}>{piece}"#);
-        let err = io::read_vtp(text.as_bytes(), &ReadOptions::default()).unwrap_err().to_string();
-        assert!(err.starts_with(&format!("<input>:1: {want}")), "{err}");
-    }
-    let appended = r#"<VTKFile type="PolyData"><PolyData><Piece NumberOfPoints="1"><PointData>
-<DataArray type="Float64" Name="radius" format="appended" offset="0"/></PointData></Piece></PolyData></VTKFile>"#;
-    let err = io::read_vtp(appended.as_bytes(), &ReadOptions::default()).unwrap_err().to_string();
-    assert_eq!(err, "<input>:2: DataArray 'radius' is appended but the file has no <AppendedData>");
-    let typed = appended.replace("Float64", "String").replace(r#"appended" offset="0""#, r#"binary""#);
-    let err = io::read_vtp(typed.as_bytes(), &ReadOptions::default()).unwrap_err().to_string();
-    assert_eq!(err, "<input>:2: DataArray 'radius' has type 'String', not a VTK number type");
 }
 
 #[test]
@@ -458,292 +403,4 @@ fn files_of_other_tools_read_and_check() {
     assert!(read.rules.iter().all(|&r| r == Rule::Imported));
     assert_eq!(read.centers, pack.centers);
     check(&read).unwrap();
-}
-
-#[test]
-fn hostile_input_gives_line_numbered_errors() {
-    let cases: [(Format, &str, usize, &str); 12] = [
-        (Format::Csv, "", 1, "empty file"),
-        (Format::Csv, "x,y,z,r\n0,0,0,1\n0,0,0", 3, "column r is missing"),
-        (Format::Csv, "x,y,r\n", 1, "no column 'z'"),
-        (Format::Csv, "x,y,z,r\n1,1,1,-0.5\n", 2, "'-0.5' is not a positive size"),
-        (Format::Xyz, "", 1, "empty file"),
-        (Format::Xyz, "3\nProperties=pos:R:3:radius:R:1\n1 1 1 1\n", 3, "the file ends after 1 of 3 atoms"),
-        (Format::Xyz, "1\nProperties=pos:R:3:radius:R:1\n1 nan 1 1\n", 3, "'nan' is not a finite number"),
-        (Format::LammpsData, "", 1, "empty file"),
-        (
-            Format::LammpsData,
-            "t\n1000000000000000000 atoms\nAtoms\n\n1 1 1 1 0 0 0\n",
-            5,
-            "ends after 1 of 1000000000000000000 atoms",
-        ),
-        (Format::LammpsData, "t\n1 atoms\nAtoms\n\n1 1 1 1 0 zero 0\n", 5, "column y: 'zero' is not a number"),
-        (Format::Vtp, "", 1, "empty file"),
-        (
-            Format::Vtp,
-            "<VTKFile type=\"PolyData\">\n<PolyData>\n<Piece NumberOfPoints=\"1\">\n",
-            3,
-            "ends inside <Piece>",
-        ),
-    ];
-    for (format, text, want_line, want) in cases {
-        match io::read_from(text.as_bytes(), format, &ReadOptions::default()) {
-            Err(Error::Parse { path, line, message }) => {
-                assert_eq!(path, "<input>");
-                assert_eq!(line, want_line, "{format} {text:?}: {message}");
-                assert!(message.contains(want), "{format} {text:?}: {message}");
-            }
-            other => panic!("{format} {text:?}: {other:?}"),
-        }
-    }
-}
-
-/// `fuzz/corpus/<target>/`, with the format each target reads.
-fn corpus_dirs() -> Vec<(PathBuf, Format)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
-    [
-        ("read_csv", Format::Csv),
-        ("read_vtp", Format::Vtp),
-        ("read_lammps", Format::LammpsData),
-        ("read_xyz", Format::Xyz),
-    ]
-    .into_iter()
-    .map(|(target, format)| (root.join(target), format))
-    .collect()
-}
-
-/// Every committed fuzz corpus file (valid, truncated, garbage, and any crash
-/// the fuzzer found) goes through its reader without a panic; what reads
-/// also writes and reads back unchanged (the fuzz targets' own property).
-#[test]
-fn fuzz_corpus_replays_without_panics() {
-    let mut total = 0;
-    let mut failures = Vec::new();
-    for (dir, format) in corpus_dirs() {
-        let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-            .map(|entry| entry.unwrap().path())
-            .collect();
-        files.sort();
-        assert!(files.len() >= 5, "{}: only {} corpus files", dir.display(), files.len());
-        for path in files {
-            let bytes = std::fs::read(&path).unwrap();
-            total += 1;
-            let outcome = std::panic::catch_unwind(|| replay(&bytes, format));
-            match outcome {
-                Ok(Ok(())) => {}
-                Ok(Err(message)) => failures.push(format!("{}: {message}", path.display())),
-                Err(_) => failures.push(format!("{}: panicked", path.display())),
-            }
-        }
-    }
-    assert!(failures.is_empty(), "{} of {total} corpus files failed:\n{}", failures.len(), failures.join("\n"));
-}
-
-/// Binary VTP files (proppack's and VTK's, from the corpus) with random bytes
-/// changed: the fuzz targets' property on fixed-seed mutations, so that the
-/// binary decoders are exercised in every `cargo test` (the fuzzer itself
-/// needs nightly tooling).
-#[test]
-fn mutated_binary_vtp_files_never_panic() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/read_vtp");
-    let mut rng = ChaCha8Rng::seed_from_u64(17);
-    let mut tried = 0;
-    for name in
-        ["valid-zlib.vtp", "valid-binary.vtp", "valid-base64.vtp", "vtk-default.vtp", "vtk-appended-raw-zlib.vtp"]
-    {
-        let original = std::fs::read(dir.join(name)).unwrap();
-        // Anywhere past the XML declaration: tags, attributes, text and binary data.
-        let start = 40;
-        for _ in 0..100 {
-            let mut bytes = original.clone();
-            for _ in 0..rng.random_range(1..4) {
-                let at = rng.random_range(start..bytes.len());
-                bytes[at] = rng.random();
-            }
-            let outcome = std::panic::catch_unwind(|| replay(&bytes, Format::Vtp));
-            assert!(matches!(outcome, Ok(Ok(()))), "{name}: {outcome:?}");
-            tried += 1;
-        }
-    }
-    assert_eq!(tried, 500);
-}
-
-/// What every fuzz target does with one input (kept in step with fuzz/fuzz_targets/).
-fn replay(bytes: &[u8], format: Format) -> Result<(), String> {
-    let encodings: &[VtkEncoding] = if format == Format::Vtp { &VtkEncoding::ALL } else { &[VtkEncoding::Zlib] };
-    for fracture in [None, Some(Fracture::new(1.0, 2.0, 3.0))] {
-        let options = ReadOptions { fracture, ..ReadOptions::default() };
-        let Ok(io::Loaded { pack, .. }) = io::read_from(bytes, format, &options) else { continue };
-        for &vtk_encoding in encodings {
-            let write = WriteOptions { vtk_encoding, ..WriteOptions::default() };
-            let again = write_read(&pack, format, &write, &ReadOptions { fracture: Some(pack.fracture), ..options })
-                .map_err(|e| format!("write and read back ({vtk_encoding}): {e}"))?
-                .pack;
-            if again.centers != pack.centers
-                || again.unit != pack.unit
-                || again.periodic != pack.periodic
-                || again.radii != pack.radii
-                || again.rules != pack.rules
-                || again.fracture != pack.fracture
-            {
-                return Err(format!("read back ({vtk_encoding}) differs"));
-            }
-        }
-    }
-    Ok(())
-}
-
-// ---------------------------------------------------------------------------
-// LIGGGHTS
-
-/// Steps of the LIGGGHTS run, its time step (s) and the thermo interval.
-const LIGGGHTS_STEPS: u32 = 5000;
-const LIGGGHTS_DT: f64 = 1e-6;
-const LIGGGHTS_THERMO: u32 = 250;
-/// Young's modulus of the grains (Pa): softer than quartz (~7e10) so that a
-/// time step of 1e-6 s is about 8 % of the Rayleigh time of a 0.6 mm grain.
-const LIGGGHTS_YOUNG: f64 = 5e7;
-
-/// The LIGGGHTS input: the pack from `pack.data` (SI units, atom_style
-/// sphere), Hertz contacts, gravity along -z, wall planes at the six box
-/// faces, thermo output of the atom count and the translational and
-/// rotational kinetic energies. `thermo_modify lost ignore` keeps the run
-/// going when atoms leave the box, so the count shows it.
-fn liggghts_input(fracture: &Fracture) -> String {
-    // The box in metres, as the data file writes it (the pack is in mm).
-    let m = |mm: f64| format!("{mm}e-3");
-    let mut walls = String::new();
-    for (axis, side) in ["x", "y", "z"].into_iter().zip(fracture.size()) {
-        for (end, at) in [("lo", "0".to_owned()), ("hi", m(side))] {
-            writeln!(
-                walls,
-                "fix wall_{axis}{end} all wall/gran model hertz tangential history primitive type 1 {axis}plane {at}"
-            )
-            .unwrap();
-        }
-    }
-    format!(
-        "# proppack io test: a valid pack read with read_data must sit still under gravity.
-atom_style sphere
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-processors 1 1 1
-read_data pack.data
-neighbor 1e-4 bin
-neigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype {LIGGGHTS_YOUNG:e}
-fix m2 all property/global poissonsRatio peratomtype 0.3
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep {LIGGGHTS_DT:e}
-fix gravity all gravity 9.81 vector 0.0 0.0 -1.0
-{walls}fix integrate all nve/sphere
-compute rke all erotate/sphere
-thermo_style custom step atoms ke c_rke
-thermo_modify lost ignore norm no
-thermo {LIGGGHTS_THERMO}
-run {LIGGGHTS_STEPS}
-"
-    )
-}
-
-/// Rows `step atoms ke rke` of the thermo table in LIGGGHTS's output.
-fn thermo_rows(log: &str) -> Vec<[f64; 4]> {
-    let mut rows = Vec::new();
-    let mut in_table = false;
-    for line in log.lines() {
-        let words: Vec<&str> = line.split_whitespace().collect();
-        if words.first() == Some(&"Step") {
-            in_table = true;
-            continue;
-        }
-        if in_table {
-            let values: Vec<f64> = words.iter().filter_map(|w| w.parse().ok()).collect();
-            if values.len() == 4 && words.len() == 4 {
-                rows.push([values[0], values[1], values[2], values[3]]);
-            } else {
-                in_table = false;
-            }
-        }
-    }
-    rows
-}
-
-/// A pack written by proppack starts a LIGGGHTS run at rest: `read_data`
-/// takes the file as written (atom_style sphere, SI units), no particle is
-/// lost, and the kinetic energy stays tiny.
-///
-/// The energy scale is `N m g d`, the energy of every grain dropping by one
-/// diameter. Touching spheres carry no force at zero overlap, so a soft-
-/// contact code lets the pack settle a little until its Hertz contacts
-/// carry the weight (overlaps δ ~ (m g / (E √R))^(2/3), a few 1e-4 d here);
-/// that releases about 4e-4 N m g d of kinetic energy at E = 5e7 Pa, which
-/// damping then removes. The thresholds: the largest kinetic energy stays
-/// below 1e-2 N m g d (a single overlap of 1 % of d stores about 0.07 N m g
-/// d at this stiffness; a unit or radius/diameter mistake gives far more),
-/// and at the end (5 ms) the pack is at rest: below 1e-4 N m g d, less
-/// than one grain in free fall over the run (1.3e-3 N m g d for 156 grains).
-/// Measured with LIGGGHTS 3.8.0 (Debian): max 4.6e-4, final 3e-7 N m g d;
-/// the same file with diameters 0.5 % larger gives max 1.2 and final 0.04,
-/// 2 % smaller max 0.07 and final 0.06, halved max and final 0.03.
-#[test]
-fn liggghts_reads_a_pack_that_stays_at_rest() {
-    let required = std::env::var("PROPPACK_REQUIRE_LIGGGHTS").is_ok_and(|v| v == "1");
-    // Looked up on PATH rather than probed: a bare `liggghts` run would leave a log.liggghts behind.
-    let on_path = std::env::var_os("PATH")
-        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("liggghts").is_file()));
-    if !on_path {
-        assert!(!required, "PROPPACK_REQUIRE_LIGGGHTS=1 but `liggghts` is not on PATH (apt-get install -y liggghts)");
-        eprintln!(
-            "SKIPPED liggghts_reads_a_pack_that_stays_at_rest: `liggghts` is not on PATH (apt-get install -y liggghts)"
-        );
-        return;
-    }
-    let pack = small_pack();
-    let dir = tempfile::tempdir().unwrap();
-    io::write(&dir.path().join("pack.data"), &pack).unwrap();
-    std::fs::write(dir.path().join("in.settle"), liggghts_input(&pack.fracture)).unwrap();
-    let output = Command::new("liggghts")
-        .args(["-in", "in.settle", "-log", "log.settle"])
-        .current_dir(dir.path())
-        .output()
-        .unwrap();
-    let log = String::from_utf8_lossy(&output.stdout).into_owned() + &String::from_utf8_lossy(&output.stderr);
-    assert!(output.status.success(), "liggghts failed ({}):\n{log}", output.status);
-    let rows = thermo_rows(&log);
-    assert_eq!(rows.len(), (LIGGGHTS_STEPS / LIGGGHTS_THERMO + 1) as usize, "thermo table not found:\n{log}");
-
-    // N m g d, with the data file's density (kg/m^3) and lengths in metres.
-    let scale: f64 = pack
-        .radii
-        .iter()
-        .map(|&r_mm| {
-            let r = r_mm * 1e-3;
-            io::DEFAULT_DENSITY * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) * 9.81 * 2.0 * r
-        })
-        .sum();
-    let kinetic = |row: &[f64; 4]| row[2] + row[3];
-    let max_ke = rows.iter().map(kinetic).fold(0.0, f64::max);
-    let final_ke = kinetic(rows.last().unwrap());
-    eprintln!(
-        "LIGGGHTS: {} spheres, {LIGGGHTS_STEPS} steps of {LIGGGHTS_DT:e} s, N m g d = {scale:.3e} J; \
-         kinetic energy: max {max_ke:.3e} J ({:.2e} N m g d), final {final_ke:.3e} J ({:.2e} N m g d)",
-        pack.len(),
-        max_ke / scale,
-        final_ke / scale
-    );
-    for row in &rows {
-        assert_eq!(row[1], pack.len() as f64, "step {}: particles lost:\n{log}", row[0]);
-    }
-    assert!(
-        max_ke < 1e-2 * scale,
-        "kinetic energy reached {max_ke:e} J, not tiny next to N m g d = {scale:e} J:\n{log}"
-    );
-    assert!(final_ke < 1e-4 * scale, "final kinetic energy {final_ke:e} J: the pack is not at rest:\n{log}");
 }

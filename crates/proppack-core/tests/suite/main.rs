@@ -8,6 +8,8 @@ mod errors;
 mod geometry;
 mod hard_cases;
 mod io;
+mod io_hostile;
+mod io_liggghts;
 mod lattice;
 mod layering;
 mod loading;

@@ -149,6 +149,51 @@ mod tests {
     }
 
     #[test]
+    fn links_between_two_spheres_at_small_gaps_end_at_the_exact_crossing() {
+        // Pairs of spheres (d = 1) at gaps of 0, 0.01, 0.05 and 0.1 d, their
+        // line of centres off the lattice axes, at 12 nodes per d: every cut
+        // link of every fluid node, those in the neck between them included,
+        // ends where the textbook root puts it.
+        let (r, dx) = (0.5, 1.0 / 12.0);
+        let axis = point(0.8, 0.48, 0.36).normalize();
+        for gap in [0.0, 0.01, 0.05, 0.1] {
+            let a = point(0.97, 1.01, 1.03);
+            let b = a + axis * (2.0 * r + gap);
+            let domain = Domain {
+                n: [36, 30, 30],
+                dx,
+                periodic: [true; 3],
+                extent: [3.0, 2.5, 2.5],
+                faces: [0.0; 3],
+                spheres: vec![Sphere::new(a, r), Sphere::new(b, r)],
+            };
+            let inside = |x: Point| domain.spheres.iter().any(|s| (x - s.c).length_squared() < s.r * s.r);
+            let position = |at: [usize; 3]| -> Point { at.map(|i| (i as Real + 0.5) * dx).into() };
+            let solid = solid_nodes(&domain).unwrap();
+            let grid = SphereGrid::new(&domain, GRID_REACH * dx).unwrap();
+            let mid = (a + b) * 0.5;
+            let (mut cut, mut in_neck) = (0, 0);
+            for dense in (0..solid.len()).filter(|&d| !solid[d]) {
+                let p = position(domain.node_at(dense));
+                for c in &C[1..] {
+                    let v = point(Real::from(c[0]), Real::from(c[1]), Real::from(c[2])) * dx;
+                    if !inside(p + v) {
+                        continue;
+                    }
+                    cut += 1;
+                    let t = domain.spheres.iter().filter_map(|s| entry(p, v, s)).reduce(Real::min).unwrap();
+                    let (q, plane) = wall_distance(&domain, &grid, p, v);
+                    assert!(!plane && (q - t).abs() < 1e-12, "gap {gap}: node {p}, link {v}: q {q}, exact {t}");
+                    // A node within a diameter's fifth of the contact point,
+                    // between the two spheres.
+                    in_neck += usize::from((p - mid).length() < 0.2);
+                }
+            }
+            assert!(cut > 0 && in_neck > 0, "gap {gap}: {cut} cut links, {in_neck} in the neck");
+        }
+    }
+
+    #[test]
     fn links_into_two_overlapping_spheres_stop_at_the_first_crossing_of_their_union() {
         // Two spheres of radius 0.5 whose centres are 0.8 r apart, off the
         // nodes, in a periodic box with no images near them. A fluid node

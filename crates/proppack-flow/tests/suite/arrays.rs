@@ -29,6 +29,25 @@ fn simple_cubic_against_zick_and_homsy() {
 }
 
 #[test]
+fn the_touching_simple_cubic_cell_under_every_wall_rule() {
+    // Zick & Homsy (1982): K = 42.1 at c = pi/6. The contact points make the
+    // error swing with the resolution (where the nodes fall against them);
+    // measured, interpolated: +1.7, -0.6, -2.5, +0.1 % at 8, 12, 16, 24
+    // nodes per d; halfway: -0.5, -4.5, -9.6, +0.9 %.
+    let c = Form::Cubic.close_packing();
+    let mut worst = [0.0_f64; 2];
+    for resolution in [8.0, 12.0, 16.0, 24.0] {
+        for (rule, walls) in [WallTreatment::Interpolated, WallTreatment::Halfway].into_iter().enumerate() {
+            let e = drag_error("sc", c, 42.1, resolution, walls);
+            worst[rule] = worst[rule].max(e.abs());
+        }
+    }
+    assert!(worst[0] < 0.03, "interpolated: {:.2} % at worst", 100.0 * worst[0]);
+    assert!(worst[1] < 0.11, "halfway: {:.2} % at worst", 100.0 * worst[1]);
+    assert!(worst[1] > 2.0 * worst[0], "halfway {worst:?}");
+}
+
+#[test]
 fn body_centred_cubic_against_sangani_and_acrivos() {
     // Sangani & Acrivos (1982), Int. J. Multiphase Flow 8: c = 0.125, K = 4.446.
     // Measured: -1.6 % at 8 nodes per d (halfway bounce-back -10 %).

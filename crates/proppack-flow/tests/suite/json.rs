@@ -7,7 +7,7 @@ use proppack_flow::{FlowOptions, FlowResult, WallTreatment, permeability, permea
 use crate::slit;
 
 /// The keys of a result, in the order of `FlowResult::to_json` (sorted).
-const RESULT_KEYS: [&str; 29] = [
+const RESULT_KEYS: [&str; 30] = [
     "axis",
     "boundary",
     "bytes",
@@ -33,6 +33,7 @@ const RESULT_KEYS: [&str; 29] = [
     "spacing",
     "status",
     "steps",
+    "storage",
     "tau",
     "unit",
     "width",

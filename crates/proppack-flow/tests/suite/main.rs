@@ -7,6 +7,7 @@ mod arrays;
 mod json;
 mod runs;
 mod slits;
+mod storage;
 
 use proppack_core::analysis::porosity;
 use proppack_core::{CellOptions, Form, Fracture, Options, Packing, Periodic, Scene, simulate, unit_cell};

@@ -301,3 +301,27 @@ fn a_pack_periodic_along_y_is_periodic_along_y_in_the_lattice() {
     let result = permeability(&walled, &options).unwrap();
     assert!(result.window[1][0] > 0.0 && result.window[1][1] < 3.0, "{:?}", result.window);
 }
+
+#[test]
+fn progress_expects_the_step_of_convergence_from_the_residual_trend() {
+    // The touching-free SC cell converges smoothly: late in the run the
+    // expected step is near the one it stops at, and it never leaves the
+    // range [step, cap].
+    let pack = cubic_cell("sc", 0.216);
+    let options = FlowOptions { resolution: 8.0, tolerance: 1e-8, ..FlowOptions::default() };
+    let mut seen = Vec::new();
+    let result = proppack_flow::permeability_with(&pack, &options, |p| {
+        seen.push((p.step, p.expected_steps));
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    assert!(result.converged(), "{:?}", result.status);
+    let estimates: Vec<(usize, usize)> = seen.iter().filter_map(|&(s, e)| Some((s, e?))).collect();
+    assert!(!estimates.is_empty(), "no estimate in {} looks", seen.len());
+    assert!(estimates.iter().all(|&(s, e)| s <= e && e <= options.max_steps), "{estimates:?}");
+    let late = estimates.iter().filter(|&&(s, _)| 2 * s >= result.steps);
+    for &(s, e) in late {
+        let error = (e as f64 / result.steps as f64 - 1.0).abs();
+        assert!(error < 0.25, "at step {s}: expected {e}, converged at {}", result.steps);
+    }
+}
