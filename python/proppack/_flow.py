@@ -71,6 +71,16 @@ class FlowResult(Result):
     reynolds: float
     mach: float
     bytes: int
+    error_estimate: Optional[float]
+    """The estimated relative error of ``k`` against the converged value (an
+    infinitely fine lattice): an indication, not a bound. ``None`` without a
+    positive permeability, and for packs without spheres."""
+    error_basis: Optional[str]
+    """How ``error_estimate`` was made: ``"convergence_rate"`` (from the
+    resolution, ``proppack_flow::CONVERGENCE_RATE_COEFFICIENT / resolution^2``,
+    the envelope of the errors measured on dense random packs, plus 3 % for
+    halfway walls) or ``"coarser_run"`` (``richardson=True``:
+    ``|k - k_extrapolated| / k_extrapolated``)."""
     velocity: Any = None
     """``(nx, ny, nz, 3)`` velocities in units of the superficial velocity
     (zero in the solid), when asked for with ``velocity=True``."""
@@ -78,8 +88,6 @@ class FlowResult(Result):
     velocity_spacing: Optional[float] = None
     k_extrapolated: Optional[float] = None
     """With ``richardson=True``: ``k`` extrapolated from this run and one at 2/3 of the resolution."""
-    error_estimate: Optional[float] = None
-    """With ``richardson=True``: ``|k - k_extrapolated| / k_extrapolated``, an indication of the error."""
     coarse_resolution: Optional[float] = None
     """With ``richardson=True``: the resolution of the second run."""
 
@@ -149,8 +157,10 @@ class FlowResult(Result):
             parts = [f"k={self.k:.4g} {unit} ({self.darcy:.4g} D)"]
             if self.conductivity_md_ft is not None:
                 parts.append(f"conductivity={self.conductivity_md_ft:.4g} mD.ft")
-            if self.error_estimate is not None:
-                parts.append(f"error_estimate={self.error_estimate:.2%} (Richardson, {self.coarse_resolution:.3g})")
+            if self.error_basis == "coarser_run":
+                parts.append(f"error_estimate={self.error_estimate:.2%} (coarser run, {self.coarse_resolution:.3g})")
+            elif self.error_estimate is not None:
+                parts.append(f"error_estimate={self.error_estimate:.1%} (convergence rate)")
         else:
             parts = [f"NO PERMEABILITY ({self.status}; last estimate {self.k_last:.4g} {unit})"]
         return [
@@ -287,7 +297,7 @@ def permeability(
     >>> result.converged, result.status, result.conductivity_md_ft
     (True, 'converged', None)
     >>> result  # doctest: +ELLIPSIS
-    FlowResult(axis=z, k=0.0017... mm^2 (18... D), porosity=0.4764, resolution=6, interpolated, steps=..., ... s)
+    FlowResult(axis=z, k=0.0017... mm^2 (18... D), error_estimate=19.4% (convergence rate), porosity=0.4764, resolution=6, interpolated, steps=..., ... s)
 
     A small fracture pack, along its length:
 

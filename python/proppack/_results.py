@@ -51,6 +51,13 @@ class Result:
         dict
             Field names to values; what each type keeps is in its own
             documentation.
+
+        Examples
+        --------
+        >>> import proppack
+        >>> fields = proppack.permeability(proppack.lattice("sc"), resolution=6, progress=False).to_dict()
+        >>> type(fields).__name__, fields["boundary"], fields["nodes"]
+        ('dict', 'interpolated', (6, 6, 6))
         """
         raise NotImplementedError
 
@@ -71,6 +78,14 @@ class Result:
         ------
         ImportError
             pandas is not installed (``pip install 'proppack[study]'``).
+
+        Examples
+        --------
+        >>> import proppack
+        >>> classes = proppack.size_classes(grade="20/40")
+        >>> frame = classes.to_frame()  # one row per size class
+        >>> list(frame.columns), len(frame) == len(classes.diameters)
+        (['diameter', 'number_fraction', 'mass_fraction'], True)
         """
         try:
             import pandas

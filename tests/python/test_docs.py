@@ -98,3 +98,50 @@ def test_docstring_examples(module):
         pytest.skip("every example needs what is not installed: " + "; ".join(left_out))
     assert result.attempted > 0
     assert result.failed == 0
+
+
+def public_callables():
+    """(name, callable) of every public function and public method of a public class of ``proppack`` and
+    ``proppack.dem``, each once (methods under the class that defines them)."""
+    import inspect
+
+    import proppack.dem
+
+    found = {}
+    for module in (proppack, proppack.dem):
+        for name in module.__all__:
+            obj = getattr(module, name)
+            if inspect.isfunction(obj):
+                found[f"{module.__name__}.{name}"] = obj
+            elif inspect.isclass(obj) and not issubclass(obj, (BaseException, tuple)):
+                for member in dir(obj):
+                    if member.startswith("_"):
+                        continue
+                    static = inspect.getattr_static(obj, member)
+                    function = getattr(static, "__func__", static)
+                    if inspect.isfunction(function) and function.__module__.startswith("proppack"):
+                        found.setdefault(function.__qualname__, function)
+    return sorted(found.items())
+
+
+def test_every_public_callable_documents_its_parameters_returns_raises_and_examples():
+    import inspect
+
+    missing = []
+    for name, function in public_callables():
+        doc = function.__doc__ or ""
+        signature = inspect.signature(function)
+        parameters = [p for p in signature.parameters if p not in ("self", "cls")]
+        returns_none = signature.return_annotation in (None, "None")
+        needs = ["Examples"]
+        if parameters:
+            needs.append("Parameters")
+        if not returns_none:
+            needs.append("Returns|Yields")
+        if "." not in function.__qualname__:  # module-level functions say what they raise
+            needs.append("Raises")
+        for section in needs:
+            if not any(f"{s}\n" in doc for s in section.split("|")):
+                missing.append(f"{name}: {section}")
+    assert not missing, "docstring sections missing:\n" + "\n".join(missing)
+

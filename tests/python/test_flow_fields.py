@@ -28,7 +28,7 @@ REQUIRED = {
 #: Filled with ``velocity=True``.
 VELOCITY = {"velocity", "velocity_origin", "velocity_spacing"}
 #: Filled with ``richardson=True``.
-RICHARDSON = {"k_extrapolated", "error_estimate", "coarse_resolution"}
+RICHARDSON = {"k_extrapolated", "coarse_resolution"}
 
 
 def slit(gap=1.0, side=0.5):

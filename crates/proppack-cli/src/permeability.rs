@@ -245,6 +245,14 @@ fn print_text(out: &mut impl Write, r: &FlowResult) -> std::io::Result<()> {
     if let (Some(md_ft), Some(d_cm)) = (r.conductivity_md_ft(), r.conductivity_d_cm()) {
         writeln!(out, "conductivity k w: {md_ft:.1} mD.ft = {d_cm:.4} D.cm")?;
     }
+    if let Some(e) = r.error {
+        writeln!(
+            out,
+            "estimated error of k: {:.1} % (from the {})",
+            100.0 * e.relative,
+            e.basis.name().replace('_', " ")
+        )?;
+    }
     writeln!(out, "window porosity: {:.4} (lattice {:.4})", r.porosity, r.node_porosity)?;
     writeln!(
         out,

@@ -96,5 +96,8 @@ pub use options::{
     FlowOptions, MIN_RESOLUTION, Sample, Storage, WallTreatment, auto_tau,
 };
 pub use plan::{MAX_BOX_NODES, MAX_FLUID_NODES, bytes_per_fluid_node};
-pub use result::{Extrapolated, FlowProgress, FlowResult, FlowStatus, VelocityField};
+pub use result::{
+    CONVERGENCE_RATE_COEFFICIENT, ErrorBasis, ErrorEstimate, Extrapolated, FlowProgress, FlowResult, FlowStatus,
+    HALFWAY_ERROR_FLOOR, VelocityField,
+};
 pub use run::{permeability, permeability_extrapolated, permeability_extrapolated_with, permeability_with};

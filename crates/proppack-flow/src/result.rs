@@ -36,6 +36,63 @@ impl FlowStatus {
     }
 }
 
+/// Where an [`ErrorEstimate`] comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ErrorBasis {
+    /// The known convergence of the wall rule with the resolution
+    /// ([`ErrorEstimate::from_resolution`]).
+    ConvergenceRate,
+    /// A second run at 2/3 of the resolution ([`Extrapolated`]).
+    CoarserRun,
+}
+
+impl ErrorBasis {
+    /// `convergence_rate` or `coarser_run`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            ErrorBasis::ConvergenceRate => "convergence_rate",
+            ErrorBasis::CoarserRun => "coarser_run",
+        }
+    }
+}
+
+/// Coefficient of the convergence-rate estimate: the relative error of `k`
+/// at `R` nodes per Sauter diameter is at most about `C / R^2` on dense
+/// random packs with interpolated walls. The envelope of the errors
+/// measured against runs at 24-48 nodes per d (BENCHMARKS.md, "Random
+/// packs" and "How fine is fine enough"): +4.7 % at 12 at most (`C / 144
+/// = 4.9 %`), +6.6 % at 8 (10.9 %), +1.9 % at 16 (2.7 %), +1.0 % at 24
+/// (1.2 %). Periodic arrays come out closer (within 1-2 % at 12).
+pub const CONVERGENCE_RATE_COEFFICIENT: Real = 7.0;
+
+/// What halfway bounce-back adds to the convergence-rate estimate: the
+/// voxel image's staircase leaves k 1-3 % off up to 48 nodes per d on random
+/// packs, erratically in the resolution (BENCHMARKS.md, "Wall rules").
+pub const HALFWAY_ERROR_FLOOR: Real = 0.03;
+
+/// An estimate of the relative error of a permeability against the
+/// converged one (infinitely fine lattice), and where it comes from: an
+/// indication of how far to trust `k`, not a bound or a correction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ErrorEstimate {
+    /// `|k - k_converged| / k_converged`, estimated.
+    pub relative: Real,
+    /// How it was estimated.
+    pub basis: ErrorBasis,
+}
+
+impl ErrorEstimate {
+    /// The estimate from the resolution alone:
+    /// [`CONVERGENCE_RATE_COEFFICIENT`]` / resolution^2`, plus
+    /// [`HALFWAY_ERROR_FLOOR`] for halfway walls.
+    pub fn from_resolution(resolution: Real, walls: WallTreatment) -> ErrorEstimate {
+        let rate = CONVERGENCE_RATE_COEFFICIENT / (resolution * resolution);
+        let floor = if walls == WallTreatment::Halfway { HALFWAY_ERROR_FLOOR } else { 0.0 };
+        ErrorEstimate { relative: rate + floor, basis: ErrorBasis::ConvergenceRate }
+    }
+}
+
 /// Where a run stands, handed to the observer every few milliseconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlowProgress {
@@ -143,6 +200,11 @@ pub struct FlowResult {
     pub mach: Real,
     /// Bytes held by the lattice.
     pub bytes: usize,
+    /// The estimated error of `k`: from the wall rule's convergence rate for
+    /// a converged run of a pack with spheres, from the coarser run for the
+    /// fine run of an [`Extrapolated`]; `None` without a positive permeability, and
+    /// for packs without spheres (plates), where no rate is known.
+    pub error: Option<ErrorEstimate>,
     /// The velocity field, when [`FlowOptions::keep_velocity`](crate::FlowOptions::keep_velocity) is set.
     pub velocity: Option<VelocityField>,
 }
@@ -217,10 +279,10 @@ impl Extrapolated {
         self.k.map(|k| k * m * m / DARCY_M2)
     }
 
-    /// The fine run's [`FlowResult::to_json`] object with `k_extrapolated`,
-    /// `darcy_extrapolated`, `error_estimate`, `coarse_resolution` and
-    /// `coarse` (the coarse run's object) added, keys sorted: its
-    /// serialisation.
+    /// The fine run's [`FlowResult::to_json`] object (its `error_estimate`
+    /// the one from the coarser run) with `k_extrapolated`,
+    /// `darcy_extrapolated`, `coarse_resolution` and `coarse` (the coarse
+    /// run's object) added, keys sorted: its serialisation.
     pub fn to_json(&self) -> String {
         serde_json::to_value(self).unwrap_or_default().to_string()
     }
@@ -238,12 +300,11 @@ impl Serialize for Extrapolated {
     /// The fine run's fields, the extrapolation, and the coarse run as an
     /// object of its own (see [`Extrapolated::to_json`]).
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let Extrapolated { fine, coarse, k: _, relative_error } = self;
+        let Extrapolated { fine, coarse, k: _, relative_error: _ } = self;
         ExtrapolatedRecord {
             fine: Record::of(fine),
             k_extrapolated: self.k,
             darcy_extrapolated: self.darcy(),
-            error_estimate: *relative_error,
             coarse_resolution: coarse.resolution,
             coarse: Record::of(coarse),
         }
@@ -278,6 +339,8 @@ struct Record<'a> {
     closed_nodes: usize,
     boundary: &'static str,
     storage: &'static str,
+    error_estimate: Option<Real>,
+    error_basis: Option<&'static str>,
     sample: Option<&'static str>,
     window: &'a [[Real; 2]; 3],
     tau: Real,
@@ -318,6 +381,7 @@ impl<'a> Record<'a> {
             reynolds,
             mach,
             bytes,
+            error,
             velocity: _,
         } = result;
         Record {
@@ -342,6 +406,8 @@ impl<'a> Record<'a> {
             closed_nodes: *closed_nodes,
             boundary: walls.name(),
             storage: storage.name(),
+            error_estimate: error.map(|e| e.relative),
+            error_basis: error.map(|e| e.basis.name()),
             sample: sample.map(Sample::name),
             window,
             tau: *tau,
@@ -363,7 +429,6 @@ struct ExtrapolatedRecord<'a> {
     fine: Record<'a>,
     k_extrapolated: Option<Real>,
     darcy_extrapolated: Option<Real>,
-    error_estimate: Option<Real>,
     coarse_resolution: Real,
     coarse: Record<'a>,
 }

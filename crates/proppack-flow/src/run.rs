@@ -17,7 +17,7 @@ use crate::kernel::{self, Populations};
 use crate::mesh;
 use crate::options::{FlowOptions, MIN_RESOLUTION, auto_tau};
 use crate::plan;
-use crate::result::{Extrapolated, FlowProgress, FlowResult, FlowStatus, VelocityField};
+use crate::result::{ErrorBasis, ErrorEstimate, Extrapolated, FlowProgress, FlowResult, FlowStatus, VelocityField};
 use crate::trend::Trend;
 
 /// Steps between two looks at the mean flow (convergence, progress, Ctrl-C).
@@ -78,6 +78,8 @@ pub fn permeability_extrapolated_with(
         (Some(_), Some(_)) => Some(0.0),
         _ => None,
     };
+    let mut fine = fine;
+    fine.error = relative_error.map(|relative| ErrorEstimate { relative, basis: ErrorBasis::CoarserRun });
     Ok(Extrapolated { fine, coarse, k, relative_error })
 }
 
@@ -182,6 +184,7 @@ fn run(
         reynolds: 0.0,
         mach: 0.0,
         bytes: mesh.bytes(),
+        error: None,
         velocity: None,
     };
     if mesh.fluid == 0 {
@@ -318,6 +321,8 @@ fn run(
     let superficial = previous / lattice_volume;
     result.status = status;
     result.k = (status == FlowStatus::Converged).then_some(k_last);
+    result.error = (result.k.is_some() && setup.diameter > 0.0)
+        .then(|| ErrorEstimate::from_resolution(result.resolution, options.walls));
     result.k_last = k_last;
     result.steps = steps;
     result.mlups = mesh.fluid as Real * steps as Real / loop_seconds.max(1e-9) / 1e6;

@@ -10,7 +10,7 @@ use crate::{proppack, temp};
 /// The keys of `--json`: proppack-flow's serialisation of a result, sorted
 /// (its own tests list them too, `crates/proppack-flow/tests/suite/json.rs`,
 /// and the Python dict has the same, `tests/python/test_flow_fields.py`).
-const JSON_KEYS: [&str; 30] = [
+const JSON_KEYS: [&str; 32] = [
     "axis",
     "boundary",
     "bytes",
@@ -19,6 +19,8 @@ const JSON_KEYS: [&str; 30] = [
     "conductivity_md_ft",
     "converged",
     "darcy",
+    "error_basis",
+    "error_estimate",
     "fluid_nodes",
     "k",
     "k_last",
@@ -44,8 +46,7 @@ const JSON_KEYS: [&str; 30] = [
 ];
 
 /// What `--richardson --json` adds to them.
-const RICHARDSON_KEYS: [&str; 5] =
-    ["coarse", "coarse_resolution", "darcy_extrapolated", "error_estimate", "k_extrapolated"];
+const RICHARDSON_KEYS: [&str; 4] = ["coarse", "coarse_resolution", "darcy_extrapolated", "k_extrapolated"];
 
 /// A periodic simple cubic cell (c = 0.216) written by `proppack lattice`.
 fn cell(dir: &std::path::Path) {

@@ -7,7 +7,7 @@ use proppack_flow::{FlowOptions, FlowResult, WallTreatment, permeability, permea
 use crate::slit;
 
 /// The keys of a result, in the order of `FlowResult::to_json` (sorted).
-const RESULT_KEYS: [&str; 30] = [
+const RESULT_KEYS: [&str; 32] = [
     "axis",
     "boundary",
     "bytes",
@@ -16,6 +16,8 @@ const RESULT_KEYS: [&str; 30] = [
     "conductivity_md_ft",
     "converged",
     "darcy",
+    "error_basis",
+    "error_estimate",
     "fluid_nodes",
     "k",
     "k_last",
@@ -41,8 +43,7 @@ const RESULT_KEYS: [&str; 30] = [
 ];
 
 /// What an extrapolated result adds to the fine run's keys.
-const EXTRAPOLATED_KEYS: [&str; 5] =
-    ["coarse", "coarse_resolution", "darcy_extrapolated", "error_estimate", "k_extrapolated"];
+const EXTRAPOLATED_KEYS: [&str; 4] = ["coarse", "coarse_resolution", "darcy_extrapolated", "k_extrapolated"];
 
 fn keys(json: &str) -> Vec<String> {
     let value: serde_json::Value = serde_json::from_str(json).unwrap();

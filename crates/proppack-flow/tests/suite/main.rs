@@ -4,6 +4,7 @@
 //! results.
 
 mod arrays;
+mod errors;
 mod json;
 mod runs;
 mod slits;
