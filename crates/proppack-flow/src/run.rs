@@ -62,7 +62,7 @@ pub fn permeability_extrapolated_with(
             rule: "must be at least 6 nodes per diameter for an error estimate (the second run uses 2/3 of it)",
         });
     }
-    let fine = permeability_with(pack, options, |p| observer(0, p))?;
+    let mut fine = permeability_with(pack, options, |p| observer(0, p))?;
     let coarse_options = FlowOptions { resolution: options.resolution / 1.5, ..options.clone() };
     let coarse = permeability_with(pack, &coarse_options, |p| observer(1, p))?;
     let k = match (fine.k, coarse.k) {
@@ -78,7 +78,6 @@ pub fn permeability_extrapolated_with(
         (Some(_), Some(_)) => Some(0.0),
         _ => None,
     };
-    let mut fine = fine;
     fine.error = relative_error.map(|relative| ErrorEstimate { relative, basis: ErrorBasis::CoarserRun });
     Ok(Extrapolated { fine, coarse, k, relative_error })
 }

@@ -148,6 +148,29 @@ mod tests {
         (disc >= 0.0 && (0.0..=1.0).contains(&t)).then_some(t)
     }
 
+    /// Where node `at` of `domain` lies (cell centres).
+    fn position(domain: &Domain, at: [usize; 3]) -> Point {
+        at.map(|i| (i as Real + 0.5) * domain.dx).into()
+    }
+
+    /// Every link into the solid of every fluid node of `domain`: the
+    /// node's position and the link as a vector, in node order.
+    fn cut_links(domain: &Domain) -> Vec<(Point, Point)> {
+        let in_union = |x: Point| domain.spheres.iter().any(|s| (x - s.c).length_squared() < s.r * s.r);
+        let solid = solid_nodes(domain).unwrap();
+        let mut links = Vec::new();
+        for dense in (0..solid.len()).filter(|&d| !solid[d]) {
+            let p = position(domain, domain.node_at(dense));
+            for c in &C[1..] {
+                let v = point(Real::from(c[0]), Real::from(c[1]), Real::from(c[2])) * domain.dx;
+                if in_union(p + v) {
+                    links.push((p, v));
+                }
+            }
+        }
+        links
+    }
+
     #[test]
     fn links_between_two_spheres_at_small_gaps_end_at_the_exact_crossing() {
         // Pairs of spheres (d = 1) at gaps of 0, 0.01, 0.05 and 0.1 d, their
@@ -167,27 +190,17 @@ mod tests {
                 faces: [0.0; 3],
                 spheres: vec![Sphere::new(a, r), Sphere::new(b, r)],
             };
-            let inside = |x: Point| domain.spheres.iter().any(|s| (x - s.c).length_squared() < s.r * s.r);
-            let position = |at: [usize; 3]| -> Point { at.map(|i| (i as Real + 0.5) * dx).into() };
-            let solid = solid_nodes(&domain).unwrap();
             let grid = SphereGrid::new(&domain, GRID_REACH * dx).unwrap();
             let mid = (a + b) * 0.5;
-            let (mut cut, mut in_neck) = (0, 0);
-            for dense in (0..solid.len()).filter(|&d| !solid[d]) {
-                let p = position(domain.node_at(dense));
-                for c in &C[1..] {
-                    let v = point(Real::from(c[0]), Real::from(c[1]), Real::from(c[2])) * dx;
-                    if !inside(p + v) {
-                        continue;
-                    }
-                    cut += 1;
-                    let t = domain.spheres.iter().filter_map(|s| entry(p, v, s)).reduce(Real::min).unwrap();
-                    let (q, plane) = wall_distance(&domain, &grid, p, v);
-                    assert!(!plane && (q - t).abs() < 1e-12, "gap {gap}: node {p}, link {v}: q {q}, exact {t}");
-                    // A node within a diameter's fifth of the contact point,
-                    // between the two spheres.
-                    in_neck += usize::from((p - mid).length() < 0.2);
-                }
+            let links = cut_links(&domain);
+            let (cut, mut in_neck) = (links.len(), 0);
+            for (p, v) in links {
+                let t = domain.spheres.iter().filter_map(|s| entry(p, v, s)).reduce(Real::min).unwrap();
+                let (q, plane) = wall_distance(&domain, &grid, p, v);
+                assert!(!plane && (q - t).abs() < 1e-12, "gap {gap}: node {p}, link {v}: q {q}, exact {t}");
+                // A node within a diameter's fifth of the contact point,
+                // between the two spheres.
+                in_neck += usize::from((p - mid).length() < 0.2);
             }
             assert!(cut > 0 && in_neck > 0, "gap {gap}: {cut} cut links, {in_neck} in the neck");
         }
@@ -216,12 +229,11 @@ mod tests {
         };
         let inside = |x: Point, s: &Sphere| (x - s.c).length_squared() < s.r * s.r;
         let in_union = |x: Point| domain.spheres.iter().any(|s| inside(x, s));
-        let position = |at: [usize; 3]| at.map(|i| (i as Real + 0.5) * dx).into();
         // Solid: exactly the nodes inside either sphere, the lens's among them.
         let solid = solid_nodes(&domain).unwrap();
         let mut in_lens = 0;
         for (dense, &s) in solid.iter().enumerate() {
-            let x = position(domain.node_at(dense));
+            let x = position(&domain, domain.node_at(dense));
             assert_eq!(s, in_union(x), "node {:?}", domain.node_at(dense));
             in_lens += usize::from(domain.spheres.iter().all(|s| inside(x, s)));
         }
@@ -232,33 +244,26 @@ mod tests {
             (t, ta, tb)
         };
         let grid = SphereGrid::new(&domain, GRID_REACH * dx).unwrap();
-        let (mut cut, mut hidden, mut through_lens) = (0, 0, 0);
-        for dense in (0..solid.len()).filter(|&d| !solid[d]) {
-            let p = position(domain.node_at(dense));
-            for c in &C[1..] {
-                let v = point(Real::from(c[0]), Real::from(c[1]), Real::from(c[2])) * dx;
-                if !in_union(p + v) {
-                    continue;
-                }
-                cut += 1;
-                let (t, ta, tb) = exact(p, v);
-                let (q, plane) = wall_distance(&domain, &grid, p, v);
-                assert!(!plane);
-                assert!((q - t).abs() < 1e-12, "node {p}, link {v}: q = {q}, first crossing at {t}");
-                let (near, far) = if (p - a).length() < (p - b).length() { (ta, 1) } else { (tb, 0) };
-                if let Some(tn) = near
-                    && inside(p + v * tn, &domain.spheres[far])
-                {
-                    hidden += 1;
-                    assert!(q < tn - 1e-3, "node {p}, link {v}: the nearer sphere's entry is not the wall");
-                }
-                if let (Some(ta), Some(tb)) = (ta, tb) {
-                    let (first, second, later) = if ta < tb { (0, 1, tb) } else { (1, 0, ta) };
-                    if inside(p + v * later, &domain.spheres[first]) {
-                        through_lens += 1;
-                        let s = &domain.spheres[second];
-                        assert!((p + v * later - s.c).length() - s.r < 1e-12);
-                    }
+        let links = cut_links(&domain);
+        let (cut, mut hidden, mut through_lens) = (links.len(), 0, 0);
+        for (p, v) in links {
+            let (t, ta, tb) = exact(p, v);
+            let (q, plane) = wall_distance(&domain, &grid, p, v);
+            assert!(!plane);
+            assert!((q - t).abs() < 1e-12, "node {p}, link {v}: q = {q}, first crossing at {t}");
+            let (near, far) = if (p - a).length() < (p - b).length() { (ta, 1) } else { (tb, 0) };
+            if let Some(tn) = near
+                && inside(p + v * tn, &domain.spheres[far])
+            {
+                hidden += 1;
+                assert!(q < tn - 1e-3, "node {p}, link {v}: the nearer sphere's entry is not the wall");
+            }
+            if let (Some(ta), Some(tb)) = (ta, tb) {
+                let (first, second, later) = if ta < tb { (0, 1, tb) } else { (1, 0, ta) };
+                if inside(p + v * later, &domain.spheres[first]) {
+                    through_lens += 1;
+                    let s = &domain.spheres[second];
+                    assert!((p + v * later - s.c).length() - s.r < 1e-12);
                 }
             }
         }
@@ -268,7 +273,7 @@ mod tests {
         assert_eq!(m.wall_links, cut);
         assert!(m.walls.links.len() > cut / 2, "{} of {cut} links interpolated", m.walls.links.len());
         for l in &m.walls.links {
-            let p = position(domain.node_at(m.cell[l.node as usize] as usize));
+            let p = position(&domain, domain.node_at(m.cell[l.node as usize] as usize));
             let c = C[opposite(usize::from(l.dir))];
             let (q, ..) = exact(p, point(Real::from(c[0]), Real::from(c[1]), Real::from(c[2])) * dx);
             assert!((l.kappa - (1.0 - 2.0 * q) / (1.0 + 2.0 * q)).abs() < 1e-12);
